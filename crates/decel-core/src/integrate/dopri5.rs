@@ -2,7 +2,7 @@
 //! Hairer's PI step-size control and initial-step heuristic, and the 4th-order continuous
 //! extension of Hairer's DOPRI5 (Shampine 1986).
 
-use super::{eval, first_non_finite, h_min, plan, Core, IntegrateError, OdeSystem, StepReport, Stepper};
+use super::{eval, first_non_finite, h_min, plan, Core, Hermite, IntegrateError, OdeSystem, StepReport, Stepper};
 
 // Dormand–Prince 5(4) tableau (Hairer, Nørsett & Wanner, Solving ODEs I, Table II.5.2).
 const C2: f64 = 1.0 / 5.0;
@@ -66,8 +66,10 @@ pub(super) struct Dopri5 {
     k5: Box<[f64]>,
     k6: Box<[f64]>,
     y_stage: Box<[f64]>,
-    /// Quartic correction h·Σ dᵢkᵢ of the last step.
-    dense_q: Box<[f64]>,
+    /// Each component's error estimate over its scale, of the last trial step.
+    err_scaled: Box<[f64]>,
+    /// The last step's dense output: the Hermite cubic and the quartic correction h·Σ dᵢkᵢ.
+    dense: Hermite,
     /// Proposal for the next step.
     h: f64,
     fac_old: f64,
@@ -86,7 +88,8 @@ impl Dopri5 {
             k5: buf(),
             k6: buf(),
             y_stage: buf(),
-            dense_q: buf(),
+            err_scaled: buf(),
+            dense: Hermite::new(dim),
             h: h_init,
             fac_old: FAC_OLD_INIT,
             last_rejected: false,
@@ -143,7 +146,6 @@ impl Stepper for Dopri5 {
         sys: &S,
         t_limit: f64,
     ) -> Result<StepReport, IntegrateError<S::Error>> {
-        let n = core.dim;
         let t = core.t;
         let rtol = self.rtol;
         let mut rejected = 0u32;
@@ -160,61 +162,35 @@ impl Stepper for Dopri5 {
             }
             let (y, k1) = (&core.y, &core.f);
             let c = &mut core.counters;
+            let Dopri5 { k2, k3, k4, k5, k6, y_stage, err_scaled, .. } = self;
 
-            for i in 0..n {
-                self.y_stage[i] = y[i] + h * (A21 * k1[i]);
-            }
-            eval(sys, c, t + C2 * h, &self.y_stage, &mut self.k2)?;
-            let k2 = &self.k2;
-            for i in 0..n {
-                self.y_stage[i] = y[i] + h * (A31 * k1[i] + A32 * k2[i]);
-            }
-            eval(sys, c, t + C3 * h, &self.y_stage, &mut self.k3)?;
-            let k3 = &self.k3;
-            for i in 0..n {
-                self.y_stage[i] = y[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i]);
-            }
-            eval(sys, c, t + C4 * h, &self.y_stage, &mut self.k4)?;
-            let k4 = &self.k4;
-            for i in 0..n {
-                self.y_stage[i] = y[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]);
-            }
-            eval(sys, c, t + C5 * h, &self.y_stage, &mut self.k5)?;
-            let k5 = &self.k5;
-            for i in 0..n {
-                self.y_stage[i] = y[i] + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
-            }
+            combine(y_stage, y, h, [A21], [k1]);
+            eval(sys, c, t + C2 * h, y_stage, k2)?;
+            combine(y_stage, y, h, [A31, A32], [k1, k2]);
+            eval(sys, c, t + C3 * h, y_stage, k3)?;
+            combine(y_stage, y, h, [A41, A42, A43], [k1, k2, k3]);
+            eval(sys, c, t + C4 * h, y_stage, k4)?;
+            combine(y_stage, y, h, [A51, A52, A53, A54], [k1, k2, k3, k4]);
+            eval(sys, c, t + C5 * h, y_stage, k5)?;
+            combine(y_stage, y, h, [A61, A62, A63, A64, A65], [k1, k2, k3, k4, k5]);
             // c6 = c7 = 1: use t_new itself so a step clipped to t_limit sees exactly t_limit.
-            eval(sys, c, t_new, &self.y_stage, &mut self.k6)?;
-            let k6 = &self.k6;
-            for i in 0..n {
-                core.y_new[i] = y[i] + h * (B1 * k1[i] + B3 * k3[i] + B4 * k4[i] + B5 * k5[i] + B6 * k6[i]);
-            }
+            eval(sys, c, t_new, y_stage, k6)?;
+            combine(&mut core.y_new, y, h, [B1, B3, B4, B5, B6], [k1, k3, k4, k5, k6]);
             eval(sys, c, t_new, &core.y_new, &mut core.f_new)?;
             let k7 = &core.f_new;
+            let err = error_norm(err_scaled, &core.atol, rtol, y, &core.y_new, h, [k1, k3, k4, k5, k6, k7]);
 
-            // Hairer's RMS error norm.
-            let mut sum = 0.0;
-            for i in 0..n {
-                let est = h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
-                sum += (est / core.scale(i, rtol)).powi(2);
-            }
-            let err = (sum / n as f64).sqrt();
-
-            let bad = first_non_finite(&core.y_new).or_else(|| first_non_finite(k7));
-            if bad.is_some() || !err.is_finite() {
+            // Not finite also when y₁ or k7 is not (see error_norm).
+            if !err.is_finite() {
                 // Overflow or NaN: often just a trial step too large for the system
                 // (e.g. a state leaving the range where it is defined), so shrink hard
                 // and retry; report only once the step cannot shrink any more.
                 let h_new = h * FAC_MIN;
                 self.count_rejection(core, &mut rejected, h_new);
                 if h_new < h_min(t) {
-                    let index = bad
-                        .or_else(|| {
-                            [&self.k2, &self.k3, &self.k4, &self.k5, &self.k6]
-                                .into_iter()
-                                .find_map(|k| first_non_finite(k))
-                        })
+                    let index = [&core.y_new, &core.f_new, &self.k2, &self.k3, &self.k4, &self.k5, &self.k6]
+                        .into_iter()
+                        .find_map(|v| first_non_finite(v))
                         .unwrap_or(0);
                     return Err(IntegrateError::NonFinite { t: t_new, index });
                 }
@@ -241,9 +217,9 @@ impl Stepper for Dopri5 {
                 self.last_rejected = false;
                 self.h = h_new.min(core.h_max);
 
-                for i in 0..n {
-                    self.dense_q[i] = h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
-                }
+                let k = [&core.f, &self.k3, &self.k4, &self.k5, &self.k6, &core.f_new];
+                weigh(&mut self.dense.q, h, [D1, D3, D4, D5, D6, D7], k.map(|k| &k[..]));
+                self.dense.fit(core, t_new - t);
                 core.accept(t_new);
                 return Ok(StepReport { t_prev: t, t: t_new, rejected });
             }
@@ -258,7 +234,7 @@ impl Stepper for Dopri5 {
     /// Hairer's 4th-order continuous extension: the Hermite cubic plus the quartic
     /// correction of the step.
     fn dense(&self, core: &Core, th: f64, out: &mut [f64]) {
-        core.hermite(th, out, |i| self.dense_q[i]);
+        self.dense.eval(&core.y_prev, th, out);
     }
 
     fn restart(&mut self, core: &Core, last_step: f64) {
@@ -274,6 +250,61 @@ impl Stepper for Dopri5 {
     fn h_next(&self) -> f64 {
         self.h
     }
+}
+
+/// `out = y + h·Σⱼ a[j]·k[j]`, each component's sum taken left to right as the tableau's
+/// rows are written. The lengths are checked once up front, so the loop has no bounds
+/// checks and the compiler vectorises it (2 components per instruction; same rounding).
+#[inline(always)]
+fn combine<const N: usize>(out: &mut [f64], y: &[f64], h: f64, a: [f64; N], k: [&[f64]; N]) {
+    assert!(all_of_length(&k, out.len()) && y.len() == out.len());
+    for (i, (o, y)) in out.iter_mut().zip(y).enumerate() {
+        *o = y + h * weighted_sum(&a, &k, i);
+    }
+}
+
+/// `out = h·Σⱼ a[j]·k[j]`, as [`combine`].
+#[inline(always)]
+fn weigh<const N: usize>(out: &mut [f64], h: f64, a: [f64; N], k: [&[f64]; N]) {
+    assert!(all_of_length(&k, out.len()));
+    for (i, o) in out.iter_mut().enumerate() {
+        *o = h * weighted_sum(&a, &k, i);
+    }
+}
+
+#[inline(always)]
+fn all_of_length<const N: usize>(k: &[&[f64]; N], n: usize) -> bool {
+    k.iter().all(|k| k.len() == n)
+}
+
+/// Σⱼ a[j]·k[j][i], left to right.
+#[inline(always)]
+fn weighted_sum<const N: usize>(a: &[f64; N], k: &[&[f64]; N], i: usize) -> f64 {
+    let mut s = a[0] * k[0][i];
+    for j in 1..N {
+        s += a[j] * k[j][i];
+    }
+    s
+}
+
+/// Hairer's RMS norm of the error estimate h·Σ eⱼkⱼ, each component over its scale
+/// atol + rtol·max(|y|, |y₁|). The scaled components go to `scaled` in one vectorised
+/// pass, then are summed in order (the rounding of a plain loop). Not finite when y₁ or
+/// k7 has a component that is not: k7's enters the estimate, and 0·y₁ (±0 for a finite
+/// y₁, NaN otherwise) is added to each, so no separate scan is needed.
+#[inline(always)]
+fn error_norm(scaled: &mut [f64], atol: &[f64], rtol: f64, y: &[f64], y1: &[f64], h: f64, k: [&[f64]; 6]) -> f64 {
+    let n = scaled.len();
+    assert!(atol.len() == n && y.len() == n && y1.len() == n && all_of_length(&k, n));
+    let e = [E1, E3, E4, E5, E6, E7];
+    for i in 0..n {
+        let (a, b) = (y[i].abs(), y1[i].abs());
+        // max(a, b) for the finite a (a NaN b gives NaN, as it should here).
+        let scale = atol[i] + rtol * if a > b { a } else { b };
+        scaled[i] = h * weighted_sum(&e, &k, i) / scale + 0.0 * y1[i];
+    }
+    let sum: f64 = scaled.iter().fold(0.0, |s, q| s + q.powi(2));
+    (sum / n as f64).sqrt()
 }
 
 #[cfg(test)]

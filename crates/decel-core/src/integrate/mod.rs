@@ -197,13 +197,9 @@ impl Core {
     /// Evaluate f at (t, y) into scratch, check both, then commit as a one-point
     /// interval. Nothing changes on error.
     fn set_point<S: OdeSystem>(&mut self, sys: &S, t: f64, y: &[f64]) -> Result<(), IntegrateError<S::Error>> {
-        if let Some(index) = first_non_finite(y) {
-            return Err(IntegrateError::NonFinite { t, index });
-        }
+        check_finite(t, y)?;
         eval(sys, &mut self.counters, t, y, &mut self.f_new)?;
-        if let Some(index) = first_non_finite(&self.f_new) {
-            return Err(IntegrateError::NonFinite { t, index });
-        }
+        check_finite(t, &self.f_new)?;
         swap(&mut self.f, &mut self.f_new);
         self.y.copy_from_slice(y);
         self.y_prev.copy_from_slice(y);
@@ -222,27 +218,6 @@ impl Core {
         self.t_prev = self.t;
         self.t = t_new;
         self.counters.accepted += 1;
-    }
-
-    /// The error scale of component `i` between the current point and the trial point.
-    #[inline]
-    fn scale(&self, i: usize, rtol: f64) -> f64 {
-        self.atol[i] + rtol * self.y[i].abs().max(self.y_new[i].abs())
-    }
-
-    /// The cubic Hermite interpolant of the last step at θ = (t − t_prev)/h, plus
-    /// `quartic(i)·θ²(1−θ)²` (zero for the plain cubic), in Hairer's nested form
-    /// y0 + θ(Δ + (1−θ)(r3 + θ(r4 + (1−θ) q))).
-    #[inline]
-    fn hermite(&self, th: f64, out: &mut [f64], quartic: impl Fn(usize) -> f64) {
-        let h = self.t - self.t_prev;
-        let th1 = 1.0 - th;
-        for (i, o) in out.iter_mut().enumerate() {
-            let d = self.y[i] - self.y_prev[i];
-            let r3 = h * self.f_prev[i] - d;
-            let r4 = d - h * self.f[i] - r3 + th1 * quartic(i);
-            *o = self.y_prev[i] + th * (d + th1 * (r3 + th * r4));
-        }
     }
 
     /// Hairer's initial step for a method of order `order`: make
@@ -283,6 +258,61 @@ impl Core {
         let der12 = d2.max(d1);
         let h1 = if der12 <= 1e-15 { (h0 * 1e-3).max(1e-6) } else { (0.01 / der12).powf(1.0 / order as f64) };
         Ok((100.0 * h0).min(h1).min(self.h_max))
+    }
+}
+
+/// The cubic Hermite interpolant of one step from (y0, f0) to (y1, f1), plus a quartic
+/// correction q·θ²(1−θ)² (q = 0 for the plain cubic), in Hairer's nested form
+/// y0 + θ(Δ + (1−θ)(r3 + θ(r4 + (1−θ) q))). The coefficients are fitted once per accepted
+/// step, so each dense output costs a few operations per component (a step is often read
+/// several times: output rows, event functions, the peak search).
+struct Hermite {
+    delta: Box<[f64]>,
+    r3: Box<[f64]>,
+    r4: Box<[f64]>,
+    /// Written by the method that has a quartic correction; zero otherwise.
+    q: Box<[f64]>,
+}
+
+impl Hermite {
+    fn new(dim: usize) -> Hermite {
+        let buf = || vec![0.0; dim].into_boxed_slice();
+        Hermite { delta: buf(), r3: buf(), r4: buf(), q: buf() }
+    }
+
+    /// Fit the cubic to the trial step of `core` before it is accepted; `h` is the step
+    /// as the accepted times give it (t1 − t0).
+    fn fit(&mut self, core: &Core, h: f64) {
+        hermite_fit(&mut self.delta, &mut self.r3, &mut self.r4, [&core.y, &core.f, &core.y_new, &core.f_new], h);
+    }
+
+    /// The interpolant at θ in (0, 1) from the step's start `y0`.
+    #[inline]
+    fn eval(&self, y0: &[f64], th: f64, out: &mut [f64]) {
+        let n = out.len();
+        let (y0, delta, r3, r4, q) = (&y0[..n], &self.delta[..n], &self.r3[..n], &self.r4[..n], &self.q[..n]);
+        let th1 = 1.0 - th;
+        for i in 0..n {
+            out[i] = y0[i] + th * (delta[i] + th1 * (r3[i] + th * (r4[i] + th1 * q[i])));
+        }
+    }
+}
+
+/// [`Hermite::fit`]: Δ, r3, r4 from [y0, f0, y1, f1]. Separate `&mut` parameters of a
+/// function of its own: the compiler then knows they do not overlap and vectorises the
+/// loop (inlined, that knowledge is lost).
+#[inline(never)]
+fn hermite_fit(delta: &mut [f64], r3: &mut [f64], r4: &mut [f64], from: [&[f64]; 4], h: f64) {
+    let [y0, f0, y1, f1] = from;
+    let n = delta.len();
+    assert!(r3.len() == n && r4.len() == n);
+    assert!(y0.len() == n && f0.len() == n && y1.len() == n && f1.len() == n);
+    for i in 0..n {
+        let d = y1[i] - y0[i];
+        let c3 = h * f0[i] - d;
+        delta[i] = d;
+        r3[i] = c3;
+        r4[i] = d - h * f1[i] - c3;
     }
 }
 
@@ -566,6 +596,16 @@ fn eval<S: OdeSystem>(
 
 fn first_non_finite(v: &[f64]) -> Option<usize> {
     v.iter().position(|x| !x.is_finite())
+}
+
+/// `Ok` when every component of `v` (a state or derivative at time `t`) is finite: one
+/// pass without an early exit, which the compiler vectorises; the first component that
+/// is not is looked for only when one is not.
+fn check_finite<E>(t: f64, v: &[f64]) -> Result<(), IntegrateError<E>> {
+    if v.iter().fold(true, |ok, x| ok & x.is_finite()) {
+        return Ok(());
+    }
+    Err(IntegrateError::NonFinite { t, index: first_non_finite(v).unwrap_or(0) })
 }
 
 /// Locate a sign change of a scalar function `g` on `[t0, t1]` (`t0 < t1`).

@@ -1,6 +1,6 @@
 //! Classical fixed-step RK4 (the report's method) with cubic Hermite dense output.
 
-use super::{eval, first_non_finite, plan, Core, IntegrateError, OdeSystem, StepReport, Stepper};
+use super::{check_finite, eval, plan, Core, Hermite, IntegrateError, OdeSystem, StepReport, Stepper};
 
 /// RK4 with its stages; the step is fixed (capped by the caller's `h_max`).
 pub(super) struct Rk4 {
@@ -9,12 +9,14 @@ pub(super) struct Rk4 {
     k3: Box<[f64]>,
     k4: Box<[f64]>,
     y_stage: Box<[f64]>,
+    /// The last step's cubic Hermite interpolant.
+    dense: Hermite,
 }
 
 impl Rk4 {
     pub(super) fn new(dim: usize, h: f64) -> Rk4 {
         let buf = || vec![0.0; dim].into_boxed_slice();
-        Rk4 { h, k2: buf(), k3: buf(), k4: buf(), y_stage: buf() }
+        Rk4 { h, k2: buf(), k3: buf(), k4: buf(), y_stage: buf(), dense: Hermite::new(dim) }
     }
 }
 
@@ -29,50 +31,56 @@ impl Stepper for Rk4 {
         sys: &S,
         t_limit: f64,
     ) -> Result<StepReport, IntegrateError<S::Error>> {
-        let n = core.dim;
         let t = core.t;
         let (h, t_new) = plan(t, self.h.min(core.h_max), f64::INFINITY, t_limit);
         if !(t_new > t) {
             return Err(IntegrateError::StepTooSmall { t, h });
         }
         let (y, k1, c) = (&core.y, &core.f, &mut core.counters);
+        let Rk4 { k2, k3, k4, y_stage, .. } = self;
         let t_mid = t + 0.5 * h;
-        for i in 0..n {
-            self.y_stage[i] = y[i] + 0.5 * h * k1[i];
-        }
-        eval(sys, c, t_mid, &self.y_stage, &mut self.k2)?;
-        for i in 0..n {
-            self.y_stage[i] = y[i] + 0.5 * h * self.k2[i];
-        }
-        eval(sys, c, t_mid, &self.y_stage, &mut self.k3)?;
-        for i in 0..n {
-            self.y_stage[i] = y[i] + h * self.k3[i];
-        }
-        eval(sys, c, t_new, &self.y_stage, &mut self.k4)?;
-        for i in 0..n {
-            core.y_new[i] = y[i] + (h / 6.0) * (k1[i] + 2.0 * self.k2[i] + 2.0 * self.k3[i] + self.k4[i]);
-        }
-        if let Some(index) = first_non_finite(&core.y_new) {
-            return Err(IntegrateError::NonFinite { t: t_new, index });
-        }
+        axpy(y_stage, y, 0.5 * h, k1);
+        eval(sys, c, t_mid, y_stage, k2)?;
+        axpy(y_stage, y, 0.5 * h, k2);
+        eval(sys, c, t_mid, y_stage, k3)?;
+        axpy(y_stage, y, h, k3);
+        eval(sys, c, t_new, y_stage, k4)?;
+        rk4_sum(&mut core.y_new, y, h / 6.0, [k1, k2, k3, k4]);
+        check_finite(t_new, &core.y_new)?;
         // The derivative at the new point: next step's k1 and the Hermite end slope.
         eval(sys, c, t_new, &core.y_new, &mut core.f_new)?;
-        if let Some(index) = first_non_finite(&core.f_new) {
-            return Err(IntegrateError::NonFinite { t: t_new, index });
-        }
+        check_finite(t_new, &core.f_new)?;
+        self.dense.fit(core, t_new - t);
         core.accept(t_new);
         Ok(StepReport { t_prev: t, t: t_new, rejected: 0 })
     }
 
     /// The cubic Hermite interpolant of (y_prev, f_prev, y, f), order 4 like the step.
     fn dense(&self, core: &Core, th: f64, out: &mut [f64]) {
-        core.hermite(th, out, |_| 0.0);
+        self.dense.eval(&core.y_prev, th, out);
     }
 
     fn restart(&mut self, _core: &Core, _last_step: f64) {}
 
     fn h_next(&self) -> f64 {
         self.h
+    }
+}
+
+/// `out = y + a·k` (zipped: no bounds checks, vectorised; the rounding of the indexed loop).
+fn axpy(out: &mut [f64], y: &[f64], a: f64, k: &[f64]) {
+    for ((o, y), k) in out.iter_mut().zip(y).zip(k) {
+        *o = y + a * k;
+    }
+}
+
+/// `out = y + (h/6)·(k1 + 2k2 + 2k3 + k4)`, with `h6` = h/6.
+fn rk4_sum(out: &mut [f64], y: &[f64], h6: f64, k: [&[f64]; 4]) {
+    let n = out.len();
+    assert!(y.len() == n && k.iter().all(|k| k.len() == n));
+    let [k1, k2, k3, k4] = k;
+    for i in 0..n {
+        out[i] = y[i] + h6 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
     }
 }
 
