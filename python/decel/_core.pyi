@@ -2,6 +2,8 @@
 
 from typing import Any
 
+import numpy as np
+
 
 
 __version__: str
@@ -30,8 +32,15 @@ class Progress:
     @property
     def time(self) -> float: ...
 
+class Rows:
+    """A run's output rows: each row's state; the columns are computed when asked for."""
+    def __len__(self) -> int: ...
+    def columns(self) -> tuple[list[str], np.ndarray, str | None]:
+        """(names, values: a row per column, SI, angles in radians; None or the message of an
+        evaluation that failed, the columns stopping there)."""
+
 def simulate(case: Case, progress: Progress | None = None, history: bool = True) -> dict[str, Any]:
-    """{"names": [column name], "history": np.ndarray (a row per column, SI), "summary": {...},
+    """{"rows": Rows, "summary": {...},
     "events": [(t, kind, detail in the case's units, template, [(name, SI value, dimension)])],
     "decelerators": [(name, column prefix)]} (prefix "" for one decelerator, else "NAME.")."""
 

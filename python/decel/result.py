@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -49,13 +50,26 @@ class Result:
 
     `events` is a list of `(t, kind, detail)` with the detail in the case's units;
     `event_data` holds the same events as :class:`Event` objects, numbers as data.
+    The run keeps each output row's state; the history's columns are computed from them
+    when `history` is first read (as RocketPy computes a flight's outputs when asked).
     """
 
     case: Case
-    history: pd.DataFrame
     summary: dict[str, Any]
     events: list[tuple[float, str, str]] = field(default_factory=list)
     event_data: list[Event] = field(default_factory=list)
+    rows: Any = field(default=None, repr=False, compare=False)
+    _history: pd.DataFrame | None = field(default=None, init=False, repr=False, compare=False)
+
+    @property
+    def history(self) -> pd.DataFrame:
+        """The history: a row per output time and event, SI, angles in degrees."""
+        if self._history is None:
+            names, values, failed = self.rows.columns()
+            if failed:
+                warnings.warn(f"{self.case.name}: the history stops early: {failed}", RuntimeWarning, stacklevel=2)
+            self._history = history_from_core(names, values, "si")
+        return self._history
 
     @property
     def ok(self) -> bool:
@@ -96,7 +110,7 @@ def simulate(case: Case, *, raise_on_error: bool = True, progress: Any = None, h
     raw = _core.simulate(case._core, progress, history)
     result = Result(
         case=case,
-        history=history_from_core(raw["names"], raw["history"], "si"),
+        rows=raw["rows"],
         summary=summary_from_core(raw["summary"], "si"),
         events=[(t, kind, detail) for t, kind, detail, _, _ in raw["events"]],
         event_data=[Event(t, kind, template, tuple(values)) for t, kind, _, template, values in raw["events"]],

@@ -72,3 +72,37 @@ fn each_row_reads_a_fresh_evaluation_of_its_state() {
         }
     }
 }
+
+#[test]
+fn deferred_columns_are_the_columns_of_a_run_that_computes_them() {
+    // Exact: the same states through the same evaluation, at the end or later.
+    let mut cases = vec![("sample".to_string(), sample())];
+    cases.extend(verification_cases().into_iter().map(|(n, m)| (n.to_string(), m)));
+    for (name, model) in cases {
+        let eager = simulate_with(&model, &Options::default());
+        let lazy = simulate_with(&model, &Options { defer_columns: true, ..Default::default() });
+        assert_eq!(summary_text(&lazy), summary_text(&eager), "{name}");
+        assert!(lazy.history.columns.is_empty() && lazy.history.names == eager.history.names, "{name}");
+        let (h, failed) = decel_core::simulate::history(&model, &lazy.rows, false);
+        assert!(failed.is_none(), "{name}");
+        assert_eq!(h.rows(), eager.history.rows(), "{name}");
+        for (c, (a, b)) in h.columns.iter().zip(&eager.history.columns).enumerate() {
+            assert!(a.iter().zip(b).all(|(x, y)| same_bits(*x, *y)), "{name}: column {}", h.names[c]);
+        }
+    }
+}
+
+#[test]
+fn the_summary_reads_the_rows_angles_without_evaluating_them() {
+    // The row samples compute the angle of attack as the evaluation does: the final α is
+    // the last row's bit for bit, and no row exceeds the largest α (the step ends count too).
+    let model = sample();
+    let r = simulate_with(&model, &Options::default());
+    let alpha = r.history.column("alpha").expect("alpha");
+    assert!(same_bits(r.summary.final_alpha, *alpha.last().unwrap()));
+    assert!(alpha.iter().all(|a| *a <= r.summary.max_alpha));
+    let (p, q, w) = (r.history.column("p").unwrap(), r.history.column("q").unwrap(), r.history.column("r").unwrap());
+    for i in 0..alpha.len() {
+        assert!((p[i] * p[i] + q[i] * q[i] + w[i] * w[i]).sqrt() <= r.summary.max_body_rate * (1.0 + 1e-15), "row {i}");
+    }
+}

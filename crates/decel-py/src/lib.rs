@@ -1,7 +1,8 @@
 //! The PyO3 layer of decel: conversions, the GIL released during runs, and one place
 //! ([`case_error`], [`internal_error`]) where Rust errors become Python exceptions.
 //!
-//! A history crosses as one 2-D NumPy array (a row per column of the history) that owns
+//! A run hands back its output rows' states ([`PyRows`]); their columns are computed when
+//! first read and cross as one 2-D NumPy array (a row per column of the history) that owns
 //! its buffer: pandas makes its blocks of it without copying.
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -11,7 +12,7 @@ use std::sync::{Arc, OnceLock};
 use decel_core::case::{Case, Units};
 use decel_core::error::Issues;
 use decel_core::model::Model;
-use decel_core::simulate::{simulate_with, History, Layout, Options, RunResult, COLUMNS, TENSION_TOTAL_DOC};
+use decel_core::simulate::{simulate_with, History, Layout, Options, Rows, RunResult, COLUMNS, TENSION_TOTAL_DOC};
 use decel_core::units::Dimension;
 use numpy::ndarray::Array2;
 use numpy::IntoPyArray;
@@ -241,35 +242,28 @@ fn stability<'py>(py: Python<'py>, case: &PyCase, altitude: Option<f64>, planar:
     Ok(out)
 }
 
-/// Run a case in the compiled core with the GIL released. Returns a dict with `names`
-/// (the history's column names), `history` (a 2-D NumPy array, one row per column of the
-/// history, SI, angles in radians), `summary` and `events`.
-/// With `history=False` only the last row is kept (the summary is complete either way).
+/// Run a case in the compiled core with the GIL released. Returns a dict with `rows` (the
+/// output rows, [`PyRows`]: their columns computed when read), `summary`, `events` and
+/// `decelerators`. With `history=False` only the last row is kept (the summary is complete
+/// either way).
 #[pyfunction]
 #[pyo3(signature = (case, progress = None, history = true))]
 fn simulate<'py>(
     py: Python<'py>,
-    case: &PyCase,
+    case: Bound<'py, PyCase>,
     progress: Option<&Progress>,
     history: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let model = case.model(py)?;
+    let model = case.get().model(py)?;
     let bits = progress.map(|p| Arc::clone(&p.bits));
-    let (mut result, values) = py
-        .detach(|| {
-            catch_unwind(AssertUnwindSafe(|| {
-                let mut r = simulate_with(
-                    model,
-                    &Options { progress: bits.as_deref(), record_states: false, summary_only: !history, ..Default::default() },
-                );
-                let values = history_matrix(&mut r.history);
-                (r, values)
-            }))
-        })
+    let options =
+        Options { progress: bits.as_deref(), summary_only: !history, defer_columns: true, ..Default::default() };
+    let mut result = py
+        .detach(|| catch_unwind(AssertUnwindSafe(|| simulate_with(model, &options))))
         .map_err(internal_error)?;
     let out = PyDict::new(py);
     out.set_item("summary", summary_dict(py, &result)?)?;
-    let units = case.case.units;
+    let units = case.get().case.units;
     let events: Vec<_> = result
         .events
         .iter()
@@ -286,9 +280,37 @@ fn simulate<'py>(
         .map(|d| (d.name.clone(), if n == 1 { String::new() } else { format!("{}.", d.name) }))
         .collect();
     out.set_item("decelerators", decelerators)?;
-    out.set_item("names", std::mem::take(&mut result.history.names))?;
-    out.set_item("history", values.into_pyarray(py))?;
+    let rows = PyRows { case: case.unbind(), rows: std::mem::take(&mut result.rows) };
+    out.set_item("rows", Py::new(py, rows)?)?;
     Ok(out)
+}
+
+/// The output rows of a run: each row's state, its columns computed from it when asked.
+#[pyclass(name = "Rows", module = "decel._core", frozen)]
+struct PyRows {
+    case: Py<PyCase>,
+    rows: Rows,
+}
+
+#[pymethods]
+impl PyRows {
+    fn __len__(&self) -> usize {
+        self.rows.len()
+    }
+
+    /// `(names, values, error)`: the column names, a 2-D array with a row per column (SI,
+    /// angles in radians), and None, or the message of an evaluation that failed (the
+    /// columns then stop at that row). Computed with the GIL released.
+    fn columns<'py>(&self, py: Python<'py>) -> PyResult<(Vec<String>, Bound<'py, numpy::PyArray2<f64>>, Option<String>)> {
+        let case = self.case.get();
+        let model = case.model(py)?;
+        let (mut history, failed) = py
+            .detach(|| catch_unwind(AssertUnwindSafe(|| decel_core::simulate::history(model, &self.rows, false))))
+            .map_err(internal_error)?;
+        let values = history_matrix(&mut history);
+        let failed = failed.map(|e| e.message(case.case.units));
+        Ok((std::mem::take(&mut history.names), values.into_pyarray(py), failed))
+    }
 }
 
 /// The history's columns as the rows of one matrix (columns × rows, row-major: each
@@ -390,6 +412,7 @@ fn schema() -> String {
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyCase>()?;
     m.add_class::<Progress>()?;
+    m.add_class::<PyRows>()?;
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
     m.add_function(wrap_pyfunction!(columns, m)?)?;
     m.add_function(wrap_pyfunction!(time_derivative, m)?)?;

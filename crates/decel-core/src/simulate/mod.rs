@@ -9,6 +9,7 @@
 
 mod columns;
 mod peak;
+mod rows;
 mod sequence;
 mod stabilised;
 mod summary;
@@ -16,6 +17,7 @@ pub mod triggers;
 
 pub use columns::{Column, Layout, Scope, COLUMNS, TENSION_TOTAL_DOC};
 pub use peak::{golden_max, hermite_max};
+pub use rows::{history, Rows};
 pub use stabilised::{trailing_alpha, Oscillation};
 pub use summary::{DeceleratorSummary, EndReason, Impact, Summary};
 
@@ -24,7 +26,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
 use crate::case::{IntegratorKind, Units};
-use crate::dynamics::{self, evaluate_into, Discrete, Probe, Snapshot};
+use crate::dynamics::{self, Discrete, Probe, Snapshot};
 use crate::error::RunError;
 use crate::frames::{quat_from_dcm, quat_norm, Vec3};
 use crate::inflation::{Inflation, Switch};
@@ -90,6 +92,8 @@ pub struct RunResult {
     pub history: History,
     pub events: Vec<Event>,
     pub summary: Summary,
+    /// The state of each output row, from which the history's columns are computed.
+    pub rows: Rows,
     /// Linear (N·s) and angular (N·m·s, about the origin) momentum carried off by the
     /// jettisoned parts and dropped decelerators when they left (constant thereafter when
     /// no external force acts on them: the conservation tests add it back).
@@ -168,7 +172,7 @@ pub fn auto_step(model: &Model) -> f64 {
 
 /// The modes a run starts with (for evaluating the derivative as the run first sees it).
 pub fn initial_modes(model: &Model) -> Result<Discrete, RunError> {
-    let mut run = Run::new(model);
+    let mut run = Run::new(model, true);
     run.start_modes(model.run.t_start, &mut initial_state(model))?;
     Ok(run.sys.disc)
 }
@@ -190,20 +194,28 @@ pub struct Options<'a> {
     pub summary_only: bool,
     /// Start from this state instead of the case's initial conditions (e.g. a trim).
     pub initial_state: Option<&'a [f64]>,
+    /// Leave the history's columns to be computed from [`RunResult::rows`] by [`history`]
+    /// when they are read: the history then has its names only.
+    pub defer_columns: bool,
 }
 
 /// Run a compiled model with options.
 pub fn simulate_with(model: &Model, options: &Options) -> RunResult {
     let clock = Instant::now();
-    let mut run = Run::new(model);
+    let mut run = Run::new(model, options.summary_only);
     run.progress = options.progress;
-    run.record_states = options.record_states;
-    run.summary_only = options.summary_only;
-    if !run.summary_only {
-        run.reserve_rows();
-    }
     let error = run.go(options.initial_state).err();
-    run.finish(error, clock.elapsed().as_secs_f64())
+    let mut result = run.finish(error);
+    if !options.defer_columns {
+        let (history, failed) = history(model, &result.rows, options.record_states);
+        result.history = history;
+        if let Some(e) = failed {
+            // Cannot happen: every row's state was checked as it was recorded.
+            result.summary.warnings.push(format!("the history stops at t = {:.6} s: {}", e.time(), e.message(model.units)));
+        }
+    }
+    result.summary.wall_seconds = clock.elapsed().as_secs_f64();
+    result
 }
 
 /// The event-function slots besides the decelerators' and the floor's.
@@ -223,15 +235,13 @@ struct Run<'a> {
     model: &'a Model,
     sys: System<'a>,
     integ: Integrator,
-    history: History,
+    rows: Rows,
     events: Vec<Event>,
     tracker: Tracker,
-    layout: Layout,
     slots: Slots,
     /// Triggers waiting for an event of the run.
     waiting: Vec<(Target, EventRef, f64)>,
     departed: [Vec3; 2],
-    row: Vec<f64>,
     scratch: Vec<f64>,
     /// The derivative's buffer when the probe must be taken anew.
     dy: Vec<f64>,
@@ -249,18 +259,13 @@ struct Run<'a> {
     g_scratch: Vec<f64>,
     conservative: bool,
     progress: Option<&'a AtomicU64>,
-    record_states: bool,
-    summary_only: bool,
-    /// The last row's snapshot is `snapshots[snapshot]`; the other is the spare.
-    snapshots: [Snapshot; 2],
-    snapshot: usize,
-    /// A summary-only run's last row: its modes and signed angles (its snapshot above).
-    last_row: Option<(Discrete, [f64; 2])>,
+    /// Where a row's state that fails to evaluate is evaluated for its error.
+    spare: Snapshot,
     warnings: Vec<String>,
 }
 
 impl<'a> Run<'a> {
-    fn new(model: &'a Model) -> Run<'a> {
+    fn new(model: &'a Model, summary_only: bool) -> Run<'a> {
         let r = &model.run;
         let auto = if r.auto_step { auto_step(model) } else { f64::INFINITY };
         let (rtol, h_max, h_init) = (r.rtol, r.dt.unwrap_or(f64::INFINITY).min(auto), 0.0);
@@ -294,7 +299,11 @@ impl<'a> Run<'a> {
         agenda.retain(|(t, _)| *t >= r.t_start && *t <= r.t_end);
         agenda.sort_by(|a, b| a.0.total_cmp(&b.0));
         let n = state::len(model.decelerators.len());
-        let layout = Layout::new(model);
+        let mut rows = Rows::new(n, summary_only);
+        if !summary_only {
+            // Room for the rows at the output interval (up to a bound: a run may end early).
+            rows.reserve(((r.t_end - r.t_start) / r.output_interval).clamp(0.0, 65_536.0) as usize + 16);
+        }
         let n_g = model.decelerators.len() + 1 + slots.watch.len() + slots.pairs.len();
         Run {
             model,
@@ -305,15 +314,9 @@ impl<'a> Run<'a> {
                 integ.set_lazy_dense(true);
                 integ
             },
-            history: History {
-                names: layout.names.clone(),
-                columns: vec![Vec::new(); layout.names.len()],
-                ..Default::default()
-            },
+            rows,
             events: Vec::new(),
             tracker: Tracker::new(model),
-            row: vec![0.0; layout.names.len()],
-            layout,
             slots,
             waiting,
             departed: [Vec3::zeros(); 2],
@@ -328,11 +331,7 @@ impl<'a> Run<'a> {
             g_scratch: vec![0.0; n_g],
             conservative: conserves_energy(model),
             progress: None,
-            record_states: false,
-            summary_only: false,
-            snapshots: [Snapshot::default(); 2],
-            snapshot: 0,
-            last_row: None,
+            spare: Snapshot::default(),
             warnings: Vec::new(),
         }
     }
@@ -351,67 +350,23 @@ impl<'a> Run<'a> {
         }
     }
 
-    /// Record a row (and the tracked figures) for a state. A summary-only run keeps the
-    /// row's snapshot and writes the last one's columns at the end.
+    /// Record a row (and the tracked figures) for a state: the state now, its columns
+    /// when the history is read (rows.rs).
     fn record(&mut self, t: f64, y: &[f64]) -> Result<(), RunError> {
-        // Into the spare snapshot, so a failed evaluation leaves the last row whole.
-        let spare = 1 - self.snapshot;
-        evaluate_into(self.model, &self.sys.disc, t, y, &mut self.snapshots[spare])?;
-        self.snapshot = spare;
-        let s = &self.snapshots[spare];
-        self.tracker.observe(s);
-        let signed = self.tracker.stabilisation.values();
-        // A row at the time of the previous one (an event on an output time) replaces it,
-        // so times increase strictly and the row shows the state after the event.
-        let last_t = self.history.columns[0].last().copied();
-        let replace = last_t.is_some_and(|lt| (t - lt).abs() <= 1e-12 * t.abs().max(1.0));
-        if self.summary_only {
-            self.last_row = Some((self.sys.disc, signed));
-        } else {
-            if replace {
-                self.history.columns.iter_mut().for_each(|c| {
-                    c.pop();
-                });
-            }
-            Self::push_row(&mut self.layout, &mut self.row, &mut self.history, s, &self.sys.disc, signed);
-        }
-        if self.record_states && (self.summary_only || replace) {
-            self.history.states.pop();
-            self.history.discrete.pop();
-        }
-        if self.record_states {
-            self.history.states.push(y.to_vec());
-            self.history.discrete.push(self.sys.disc);
-        }
-        if self.conservative {
-            let e = dynamics::mechanical_energy(self.model, &self.sys.disc, t, y);
-            let e0 = *self.tracker.energy0.get_or_insert(e);
-            self.tracker.energy_drift = self.tracker.energy_drift.max(((e - e0) / e0).abs());
-        }
+        let sample = rows::sample(self.model, &self.sys.disc, t, y, &mut self.spare)?;
+        self.tracker.observe(&sample);
+        self.rows.push(t, y, &self.sys.disc, self.tracker.stabilisation.values());
         Ok(())
     }
 
-    /// Append the columns of a snapshot taken in modes `disc`.
-    fn push_row(
-        layout: &mut Layout,
-        row: &mut [f64],
-        history: &mut History,
-        s: &Snapshot,
-        disc: &Discrete,
-        signed: [f64; 2],
-    ) {
-        layout.fill(s, disc, signed, row);
-        for (col, v) in history.columns.iter_mut().zip(row.iter()) {
-            col.push(*v);
+    /// The energy's drift at an accepted point of a conservative run (none at the rows: their
+    /// states are interpolated).
+    fn track_energy(&mut self) {
+        if self.conservative {
+            let e = dynamics::mechanical_energy(self.model, &self.sys.disc, self.integ.t(), self.integ.y());
+            let e0 = *self.tracker.energy0.get_or_insert(e);
+            self.tracker.energy_drift = self.tracker.energy_drift.max(((e - e0) / e0).abs());
         }
-    }
-
-    /// Room for the rows at the output interval (up to a bound: a run may end early),
-    /// so that recording a row moves no column.
-    fn reserve_rows(&mut self) {
-        let r = &self.model.run;
-        let rows = ((r.t_end - r.t_start) / r.output_interval).max(0.0).min(65_536.0) as usize + 16;
-        self.history.columns.iter_mut().for_each(|c| c.reserve_exact(rows));
     }
 
     fn event(&mut self, t: f64, kind: &'static str, detail: String) {
@@ -543,6 +498,7 @@ impl<'a> Run<'a> {
         }
         self.integ.init(&self.sys, t0, &y0).map_err(Self::integrate_error)?;
         self.record(t0, &y0)?;
+        self.track_energy();
         self.next_output = 1;
         // Each mode holds at the start by the rules of start_modes: its guard counts as positive.
         self.refresh_event_functions(t0, &y0);
@@ -606,6 +562,7 @@ impl<'a> Run<'a> {
             self.g.copy_from_slice(&g_new);
             self.outputs_until(tb)?;
             self.tracker.observe_step(tb, self.integ.y(), probe.alpha, probe.clamped);
+            self.track_energy();
             self.renormalise()?;
             if tb >= t_limit {
                 let mut y = self.integ.y().to_vec();
@@ -957,20 +914,16 @@ impl<'a> Run<'a> {
         Ok(())
     }
 
-    fn finish(mut self, error: Option<RunError>, wall_seconds: f64) -> RunResult {
-        if let Some((disc, signed)) = self.last_row.take() {
-            let s = &self.snapshots[self.snapshot];
-            Self::push_row(&mut self.layout, &mut self.row, &mut self.history, s, &disc, signed);
-        }
+    /// The summary and the rows (the history's columns are the caller's: [`history`]).
+    fn finish(mut self, error: Option<RunError>) -> RunResult {
         // The last time reached: the last row, or on a failure the last accepted step if later.
-        let t_reached = if self.history.rows() > 0 { self.integ.t() } else { self.model.run.t_start };
+        let t_reached = if self.rows.is_empty() { self.model.run.t_start } else { self.integ.t() };
         // The summary's text is in the case's units; the event keeps the numbers.
         let error_text = error.map(|e| {
             self.end_reason = EndReason::Error;
             self.event_with(e.time(), "error", e.template(), e.values().to_vec());
             e.message(self.model.units)
         });
-        let final_alpha = self.history.column("alpha").and_then(|a| a.last().copied()).unwrap_or(0.0);
         let counters = self.integ.counters();
         let mut warnings = std::mem::take(&mut self.warnings);
         warnings.extend(self.tracker.warnings());
@@ -980,7 +933,7 @@ impl<'a> Run<'a> {
                 self.tracker.quaternion_drift
             ));
         }
-        let t_last = self.history.column("t").and_then(|c| c.last().copied()).unwrap_or(t_reached);
+        let t_last = self.rows.t.last().copied().unwrap_or(t_reached);
         let (peak_of, peak) = self.tracker.peak();
         let summary = Summary {
             end_reason: self.end_reason,
@@ -992,7 +945,7 @@ impl<'a> Run<'a> {
             jettisons: self.tracker.jettisons.clone(),
             impact: self.tracker.impact,
             max_alpha: self.tracker.max_alpha,
-            final_alpha,
+            final_alpha: self.tracker.final_alpha,
             max_body_rate: self.tracker.max_body_rate,
             min_altitude: self.tracker.min_altitude,
             steps: counters.accepted,
@@ -1000,7 +953,7 @@ impl<'a> Run<'a> {
             rhs_evaluations: counters.rhs_evaluations,
             implicit_steps: counters.implicit_steps,
             jacobians: counters.jacobians,
-            wall_seconds,
+            wall_seconds: 0.0,
             quaternion_norm_drift: self.tracker.quaternion_drift,
             energy_drift: self.conservative.then_some(self.tracker.energy_drift),
             warnings,
@@ -1008,7 +961,8 @@ impl<'a> Run<'a> {
             forebody_oscillation: self.tracker.stabilisation.forebody.figures(),
             canopy_oscillation: self.tracker.stabilisation.canopy.figures(),
         };
-        RunResult { history: self.history, events: self.events, summary, departed_momentum: self.departed }
+        let history = History { names: Layout::new(self.model).names, ..Default::default() };
+        RunResult { history, rows: self.rows, events: self.events, summary, departed_momentum: self.departed }
     }
 }
 

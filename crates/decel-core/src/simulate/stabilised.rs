@@ -10,8 +10,7 @@
 //! body swings through trailing. A plane that turns slowly (coning) carries the sign
 //! with it, so coning reads as a steady angle, a pendulum as an oscillation about zero.
 
-use crate::aero::incidence;
-use crate::dynamics::Snapshot;
+use super::rows::Sample;
 use crate::model::Model;
 
 /// The total angle of attack at which the forebody trails: π when its tether pulls ahead of
@@ -76,12 +75,12 @@ impl SignedAngle {
         }
     }
 
-    /// A sample at time `t`: the angle from trailing (≥ 0) and the roll angle of the cross flow.
-    pub(crate) fn observe(&mut self, t: f64, from_trailing: f64, roll: f64) {
+    /// A sample at time `t`: the angle from trailing (≥ 0) and the direction of the cross
+    /// flow, (sin φ, cos φ) of its roll angle φ.
+    pub(crate) fn observe(&mut self, t: f64, from_trailing: f64, d: [f64; 2]) {
         if self.t_prev.is_some_and(|tp| t < tp) {
             return;
         }
-        let d = [roll.sin(), roll.cos()];
         let sign = match self.reference {
             Some(r) if d[0] * r[0] + d[1] * r[1] < 0.0 => -1.0,
             _ => 1.0,
@@ -168,11 +167,9 @@ impl Stabilisation {
         }
     }
 
-    pub(crate) fn observe(&mut self, s: &Snapshot) {
-        let f = &s.forebody.loads;
-        self.forebody.observe(s.t, (f.alpha - self.trailing).abs(), f.roll);
-        if let Some(d) = s.decelerators[..s.count].iter().find(|d| d.body.is_some()) {
-            let (alpha, roll) = incidence(&d.air_velocity);
+    pub(crate) fn observe(&mut self, s: &Sample) {
+        self.forebody.observe(s.t, (s.alpha - self.trailing).abs(), s.roll);
+        if let Some((alpha, roll)) = s.canopy {
             self.canopy.observe(s.t, alpha, roll);
         }
     }
@@ -189,7 +186,7 @@ mod tests {
 
     /// A planar swing: the cross flow comes from one side, then the other.
     fn swing(a: &mut SignedAngle, t: f64, angle: f64) {
-        a.observe(t, angle.abs(), if angle >= 0.0 { 0.0 } else { std::f64::consts::PI });
+        a.observe(t, angle.abs(), if angle >= 0.0 { [0.0, 1.0] } else { [0.0, -1.0] });
     }
 
     #[test]
@@ -224,7 +221,7 @@ mod tests {
         let mut a = SignedAngle::new(0.1);
         for i in 0..1000 {
             let t = i as f64 * 0.01;
-            a.observe(t, 0.2, 0.5 * t);
+            a.observe(t, 0.2, [(0.5 * t).sin(), (0.5 * t).cos()]);
             assert!((a.value - 0.2).abs() < 1e-15);
         }
         assert_eq!(a.figures().t_stabilised, None);

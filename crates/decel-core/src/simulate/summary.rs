@@ -1,11 +1,11 @@
 //! The run's summary: why it ended, its figures, and the running tracker behind them.
 
 use crate::aero::clamp;
-use crate::dynamics::Snapshot;
 use crate::frames::Vec3;
 use crate::model::Model;
 use crate::state::{self, Body};
 
+use super::rows::Sample;
 use super::stabilised::{Oscillation, Stabilisation};
 
 /// Why the run ended.
@@ -149,6 +149,8 @@ pub(crate) struct Tracker {
     pub(crate) jettisons: Vec<(String, Option<f64>)>,
     pub(crate) impact: Option<Impact>,
     pub(crate) max_alpha: f64,
+    /// The last row's angle of attack.
+    pub(crate) final_alpha: f64,
     pub(crate) max_body_rate: f64,
     pub(crate) min_altitude: f64,
     pub(crate) clamped: u32,
@@ -172,6 +174,7 @@ impl Tracker {
             jettisons: model.jettisons.iter().map(|j| (j.name.clone(), None)).collect(),
             impact: None,
             max_alpha: 0.0,
+            final_alpha: 0.0,
             max_body_rate: 0.0,
             min_altitude: f64::INFINITY,
             clamped: 0,
@@ -195,21 +198,13 @@ impl Tracker {
         (best, self.decelerators.get(best).cloned().unwrap_or_default())
     }
 
-    pub(crate) fn observe(&mut self, s: &Snapshot) {
-        let f = &s.forebody;
+    /// An output row's figures (peak tension and clamps are tracked at every step).
+    pub(crate) fn observe(&mut self, s: &Sample) {
         self.stabilisation.observe(s);
-        self.max_alpha = self.max_alpha.max(f.loads.alpha);
-        self.max_body_rate = self.max_body_rate.max(f.body.rates.norm());
-        self.min_altitude = self.min_altitude.min(f.body.position.z);
-        let mut flags = f.loads.coefficients.clamped;
-        for (d, best) in s.decelerators[..s.count].iter().zip(&mut self.decelerators) {
-            flags |= d.loads.clamped;
-            if d.tether.tension > best.peak_tension {
-                best.peak_tension = d.tether.tension;
-                best.t_peak_tension = s.t;
-            }
-        }
-        self.note_clamps(flags, s.t);
+        self.max_alpha = self.max_alpha.max(s.alpha);
+        self.final_alpha = s.alpha;
+        self.max_body_rate = self.max_body_rate.max(s.body_rate);
+        self.min_altitude = self.min_altitude.min(s.altitude);
     }
 
     /// At a step's end, from its state and what the derivative's probe saw there.
