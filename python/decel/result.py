@@ -94,7 +94,7 @@ class Result:
 
     def __repr__(self) -> str:
         s = self.summary
-        return f"Result({self.case.title!r}, end_reason={s['end_reason']!r}, rows={len(self.history)}, peak_tension={s['peak_tension']:.6g} N)"
+        return f"Result({self.case.title!r}, end_reason={s['end_reason']!r}, rows={len(self.rows) if self._history is None else len(self._history)}, peak_tension={s['peak_tension']:.6g} N)"
 
 
 def simulate(case: Case, *, raise_on_error: bool = True, progress: Any = None, history: bool = True) -> Result:
