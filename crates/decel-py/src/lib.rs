@@ -23,7 +23,12 @@ use pyo3::types::{PyDict, PyList};
 
 create_exception!(_core, CaseError, PyValueError, "An invalid case: each issue names its key path.");
 create_exception!(_core, InternalError, PyRuntimeError, "A fault inside decel's core (a bug: please report it).");
-create_exception!(_core, StabilityError, PyRuntimeError, "No trim, or no modes: the message says which residual or step failed.");
+create_exception!(
+    _core,
+    StabilityError,
+    PyRuntimeError,
+    "No trim, or no modes: the message says which residual or step failed."
+);
 
 /// Invalid input → `CaseError(message)` with `.issues = [(path, message), ...]`.
 fn case_error(py: Python<'_>, issues: &Issues) -> PyErr {
@@ -192,7 +197,12 @@ fn summary_dict<'py>(py: Python<'py>, r: &RunResult) -> PyResult<Bound<'py, PyDi
 /// altitude), SI with angles in radians. `planar` defaults to the case's `run.planar`.
 #[pyfunction]
 #[pyo3(signature = (case, altitude = None, planar = None))]
-fn stability<'py>(py: Python<'py>, case: &PyCase, altitude: Option<f64>, planar: Option<bool>) -> PyResult<Bound<'py, PyDict>> {
+fn stability<'py>(
+    py: Python<'py>,
+    case: &PyCase,
+    altitude: Option<f64>,
+    planar: Option<bool>,
+) -> PyResult<Bound<'py, PyDict>> {
     let model = case.model(py)?;
     let h = altitude.unwrap_or(model.initial.position.z);
     let planar = planar.unwrap_or(model.run.planar);
@@ -258,9 +268,8 @@ fn simulate<'py>(
     let bits = progress.map(|p| Arc::clone(&p.bits));
     let options =
         Options { progress: bits.as_deref(), summary_only: !history, defer_columns: true, ..Default::default() };
-    let mut result = py
-        .detach(|| catch_unwind(AssertUnwindSafe(|| simulate_with(model, &options))))
-        .map_err(internal_error)?;
+    let mut result =
+        py.detach(|| catch_unwind(AssertUnwindSafe(|| simulate_with(model, &options)))).map_err(internal_error)?;
     let out = PyDict::new(py);
     out.set_item("summary", summary_dict(py, &result)?)?;
     let units = case.get().case.units;
@@ -301,7 +310,10 @@ impl PyRows {
     /// `(names, values, error)`: the column names, a 2-D array with a row per column (SI,
     /// angles in radians), and None, or the message of an evaluation that failed (the
     /// columns then stop at that row). Computed with the GIL released.
-    fn columns<'py>(&self, py: Python<'py>) -> PyResult<(Vec<String>, Bound<'py, numpy::PyArray2<f64>>, Option<String>)> {
+    fn columns<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Vec<String>, Bound<'py, numpy::PyArray2<f64>>, Option<String>)> {
         let case = self.case.get();
         let model = case.model(py)?;
         let (mut history, failed) = py

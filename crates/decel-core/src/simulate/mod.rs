@@ -211,7 +211,11 @@ pub fn simulate_with(model: &Model, options: &Options) -> RunResult {
         result.history = history;
         if let Some(e) = failed {
             // Cannot happen: every row's state was checked as it was recorded.
-            result.summary.warnings.push(format!("the history stops at t = {:.6} s: {}", e.time(), e.message(model.units)));
+            result.summary.warnings.push(format!(
+                "the history stops at t = {:.6} s: {}",
+                e.time(),
+                e.message(model.units)
+            ));
         }
     }
     result.summary.wall_seconds = clock.elapsed().as_secs_f64();

@@ -111,7 +111,13 @@ pub(crate) struct Sample {
 
 /// The tracked figures of a row's state. Fails as the row's evaluation would (a body outside
 /// the atmosphere model), with the same error.
-pub(crate) fn sample(model: &Model, disc: &Discrete, t: f64, y: &[f64], spare: &mut Snapshot) -> Result<Sample, RunError> {
+pub(crate) fn sample(
+    model: &Model,
+    disc: &Discrete,
+    t: f64,
+    y: &[f64],
+    spare: &mut Snapshot,
+) -> Result<Sample, RunError> {
     let in_air = |z: f64| (MIN_ALTITUDE..=MAX_ALTITUDE).contains(&model.air_altitude(z));
     let fore = Body::read(y, state::FOREBODY);
     let mut canopy = None;
