@@ -1,14 +1,16 @@
 //! What a run costs beyond its derivatives: for the sample problem (adaptive and RK4) and
 //! every verification case (tests/common's `verification_cases`, at the tolerance the
 //! integrator tests use them at), wall time / (derivative evaluations × the cost of one
-//! derivative of that case), best of N runs, with its history and summary only.
+//! derivative of that case), best of N runs: with its history's columns computed, with
+//! them deferred (the run records its rows' states; Python's default), and summary only.
 //!
 //!     cargo run --release --example run_cost [runs]
 //!
 //! Instruction counts under `valgrind --tool=callgrind`, which do not depend on the
 //! machine's load: `run_cost callgrind NAME` runs case NAME (a substring) once, then as
 //! many derivatives as it took at its initial state, each in its own function; the ratio
-//! is the inclusive count of `run_once` over that of `derivatives`:
+//! is the inclusive count of `run_once` over that of `derivatives` (a third argument
+//! `deferred` or `summary` selects those runs):
 //!
 //!     valgrind --tool=callgrind --callgrind-out-file=cg.out target/release/examples/run_cost callgrind sample
 //!     callgrind_annotate --inclusive=yes cg.out | grep -E 'run_once|derivatives'
@@ -48,9 +50,22 @@ fn derivative_seconds(model: &Model) -> f64 {
         .fold(f64::INFINITY, f64::min)
 }
 
+/// How a run keeps its rows.
+#[derive(Clone, Copy)]
+enum Rows {
+    Columns,
+    Deferred,
+    SummaryOnly,
+}
+
 #[inline(never)]
-fn run_once(model: &Model, summary_only: bool) -> RunResult {
-    simulate_with(black_box(model), &Options { summary_only, ..Default::default() })
+fn run_once(model: &Model, rows: Rows) -> RunResult {
+    let options = Options {
+        summary_only: matches!(rows, Rows::SummaryOnly),
+        defer_columns: matches!(rows, Rows::Deferred),
+        ..Default::default()
+    };
+    simulate_with(black_box(model), &options)
 }
 
 /// The priced runs: the sample (adaptive at its rtol 1e-8, RK4 at 1 ms) and the
@@ -76,7 +91,12 @@ fn main() {
     if args.get(1).map(String::as_str) == Some("callgrind") {
         let only = args.get(2).expect("callgrind NAME");
         let (name, model) = cases().into_iter().find(|(n, _)| n.contains(only.as_str())).expect("a case of that name");
-        let r = run_once(&model, args.get(3).map(String::as_str) == Some("summary"));
+        let rows = match args.get(3).map(String::as_str) {
+            Some("summary") => Rows::SummaryOnly,
+            Some("deferred") => Rows::Deferred,
+            _ => Rows::Columns,
+        };
+        let r = run_once(&model, rows);
         derivatives(&model, r.summary.rhs_evaluations);
         println!("{name}: {} evaluations", r.summary.rhs_evaluations);
         return;
@@ -85,17 +105,15 @@ fn main() {
     println!("wall / (evaluations x one derivative of the case), best of {runs} runs; target <= 1.25");
     for (name, model) in cases() {
         let cost = derivative_seconds(&model);
-        let mut line = format!("{name:42} {:4.0} ns/derivative", cost * 1e9);
-        for summary_only in [false, true] {
+        let mut line = format!("{name:44} {:4.0} ns/rhs", cost * 1e9);
+        for (rows, what) in [(Rows::Columns, "columns"), (Rows::Deferred, "deferred"), (Rows::SummaryOnly, "summary")] {
             let (mut best, mut evals) = (f64::INFINITY, 0);
             for _ in 0..runs {
-                let r = run_once(&model, summary_only);
+                let r = run_once(&model, rows);
                 best = best.min(r.summary.wall_seconds);
                 evals = r.summary.rhs_evaluations;
             }
-            let what = if summary_only { "summary only" } else { "history" };
-            line +=
-                &format!("  {what}: {:7.3} ms {evals:6} rhs {:5.2} x rhs", best * 1e3, best / (evals as f64 * cost));
+            line += &format!("  {what}: {:7.3} ms {:5.2} x", best * 1e3, best / (evals as f64 * cost));
         }
         println!("{line}");
     }

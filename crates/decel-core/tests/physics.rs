@@ -68,6 +68,36 @@ fn torque_free_forebody_conserves_energy_and_angular_momentum(kind: IntegratorKi
     assert!(h_drift < bound, "angular momentum drift {h_drift:e}");
 }
 
+#[test]
+fn a_quaternions_norm_changes_nothing_physical() {
+    // Why the run lets the norm drift to 1e-7 before it renormalises (and restarts): the
+    // derivative reads q/|q|. Scaling both quaternions by 1 + 1e-3 leaves every
+    // acceleration and angular acceleration as it was (to rounding: 1e-12 of their size)
+    // and scales q̇ by the same factor.
+    let model = torque_free([20.0, 30.0, 10.0], 1.0);
+    let y = decel_core::simulate::initial_state(&model);
+    let disc = decel_core::simulate::initial_modes(&model).expect("starts");
+    let (mut dy, mut dy_scaled) = (vec![0.0; y.len()], vec![0.0; y.len()]);
+    decel_core::dynamics::derivative(&model, &disc, 0.0, &y, &mut dy).expect("in range");
+    let mut scaled = y.clone();
+    let s = 1.0 + 1e-3;
+    for body in 0..y.len() / decel_core::state::BODY_LEN {
+        let o = body * decel_core::state::BODY_LEN + decel_core::state::QUATERNION;
+        scaled[o..o + 4].iter_mut().for_each(|q| *q *= s);
+    }
+    decel_core::dynamics::derivative(&model, &disc, 0.0, &scaled, &mut dy_scaled).expect("in range");
+    let size = dy.iter().fold(1.0, |m: f64, v| m.max(v.abs()));
+    for (i, (a, b)) in dy.iter().zip(&dy_scaled).enumerate() {
+        let q = (i % decel_core::state::BODY_LEN).wrapping_sub(decel_core::state::QUATERNION) < 4;
+        let expected = if q { s * a } else { *a };
+        assert!((b - expected).abs() <= 1e-12 * size, "component {i}: {b} against {expected}");
+    }
+    // And a tumbling run renormalises only past 1e-7 (the warning's threshold is 1e-6).
+    let r = simulate(&torque_free([20.0, 30.0, 10.0], 20.0));
+    assert!(r.summary.quaternion_norm_drift < 1e-6, "{}", r.summary.quaternion_norm_drift);
+    assert!(r.summary.warnings.is_empty(), "{:?}", r.summary.warnings);
+}
+
 for_integrators!(spin_about_the_intermediate_axis_is_unstable);
 fn spin_about_the_intermediate_axis_is_unstable(kind: IntegratorKind) {
     // RK4: 10 ms turns the 60°/s spin by 0.01 rad a step, its error far below the tumble

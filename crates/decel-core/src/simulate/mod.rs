@@ -40,8 +40,11 @@ use triggers::{Condition, EventRef, Target};
 
 /// Most steps a run may take before it is stopped as runaway.
 const STEP_BUDGET: u64 = 20_000_000;
-/// Quaternion norm drift beyond which the state is renormalised (and the integrator restarted).
-const RENORMALISE_DRIFT: f64 = 1e-9;
+/// Quaternion norm drift beyond which the state is renormalised (and the integrator
+/// restarted, which costs an evaluation and the step controller's memory). The derivative
+/// reads q/|q|, so the drift changes nothing physical: this only keeps it bounded, a
+/// tenth of the 10⁻⁶ at which the run warns.
+const RENORMALISE_DRIFT: f64 = 1e-7;
 
 /// An event of the run. Its numbers are data: `detail` is a template whose `{name}` (or
 /// `{name:.N}`, N decimals) placeholders stand for `values`, and [`Event::detail_in`]
