@@ -1,16 +1,20 @@
 //! What a run costs beyond its derivatives: for the sample problem (adaptive and RK4) and
 //! every verification case (tests/common's `verification_cases`, at the tolerance the
 //! integrator tests use them at), wall time / (derivative evaluations × the cost of one
-//! derivative of that case), best of N runs: with its history's columns computed, with
+//! derivative of that case along its own path: at its output rows' states and modes,
+//! which cost more than the initial state when a tether is taut or a canopy fills), best
+//! of N runs: with its history's columns computed, with
 //! them deferred (the run records its rows' states; Python's default), and summary only.
 //!
 //!     cargo run --release --example run_cost [runs]
 //!
 //! Instruction counts under `valgrind --tool=callgrind`, which do not depend on the
 //! machine's load: `run_cost callgrind NAME` runs case NAME (a substring) once, then as
-//! many derivatives as it took at its initial state, each in its own function; the ratio
-//! is the inclusive count of `run_once` over that of `derivatives` (a third argument
-//! `deferred` or `summary` selects those runs):
+//! many derivatives as it took at its initial state, and as many again along its path (at
+//! its output rows' states and modes in turn), each in its own function; the ratio is the
+//! inclusive count of `run_once` over that of `derivatives_on_path` (or of `derivatives`,
+//! the cost at the start, as bench_core.py times it); a third argument `deferred` or
+//! `summary` selects those runs:
 //!
 //!     valgrind --tool=callgrind --callgrind-out-file=cg.out target/release/examples/run_cost callgrind sample
 //!     callgrind_annotate --inclusive=yes cg.out | grep -E 'run_once|derivatives'
@@ -38,13 +42,31 @@ fn derivatives(model: &Model, n: u64) {
     }
 }
 
-/// Seconds per derivative evaluation, best of a few batches.
+/// The rows of a run (a second run, outside `run_once`'s count).
+#[inline(never)]
+fn path_of(model: &Model) -> RunResult {
+    simulate_with(model, &Options { defer_columns: true, ..Default::default() })
+}
+
+/// `n` derivative evaluations along a run's path: at its output rows' states and modes in
+/// turn (a tether taut or slack, a canopy filling or open, as the run met them).
+#[inline(never)]
+fn derivatives_on_path(model: &Model, rows: &decel_core::simulate::Rows, n: u64) {
+    let mut dy = vec![0.0; rows.state(0).len()];
+    for i in 0..n as usize {
+        let j = i % rows.len();
+        derivative(black_box(model), rows.modes(j), rows.t[j], black_box(rows.state(j)), &mut dy).expect("in range");
+    }
+}
+
+/// Seconds per derivative evaluation along the run's path, best of a few batches.
 fn derivative_seconds(model: &Model) -> f64 {
     let n = 100_000;
+    let path = path_of(model);
     (0..5)
         .map(|_| {
             let start = Instant::now();
-            derivatives(model, n);
+            derivatives_on_path(model, &path.rows, n);
             start.elapsed().as_secs_f64() / n as f64
         })
         .fold(f64::INFINITY, f64::min)
@@ -98,11 +120,13 @@ fn main() {
         };
         let r = run_once(&model, rows);
         derivatives(&model, r.summary.rhs_evaluations);
+        let path = path_of(&model);
+        derivatives_on_path(&model, &path.rows, r.summary.rhs_evaluations);
         println!("{name}: {} evaluations", r.summary.rhs_evaluations);
         return;
     }
     let runs: usize = args.get(1).and_then(|s| s.parse().ok()).unwrap_or(20);
-    println!("wall / (evaluations x one derivative of the case), best of {runs} runs; target <= 1.25");
+    println!("wall / (evaluations x one derivative on the case's path), best of {runs} runs; target <= 1.25");
     for (name, model) in cases() {
         let cost = derivative_seconds(&model);
         let mut line = format!("{name:44} {:4.0} ns/rhs", cost * 1e9);

@@ -82,10 +82,11 @@ fn deferred_columns_are_the_columns_of_a_run_that_computes_them() {
         let eager = simulate_with(&model, &Options::default());
         let lazy = simulate_with(&model, &Options { defer_columns: true, ..Default::default() });
         assert_eq!(summary_text(&lazy), summary_text(&eager), "{name}");
-        assert!(lazy.history.columns.is_empty() && lazy.history.names == eager.history.names, "{name}");
+        assert!(lazy.history.columns.is_empty() && lazy.history.names.is_empty(), "{name}");
         let (h, failed) = decel_core::simulate::history(&model, &lazy.rows, false);
         assert!(failed.is_none(), "{name}");
         assert_eq!(h.rows(), eager.history.rows(), "{name}");
+        assert_eq!(h.names, eager.history.names, "{name}");
         for (c, (a, b)) in h.columns.iter().zip(&eager.history.columns).enumerate() {
             assert!(a.iter().zip(b).all(|(x, y)| same_bits(*x, *y)), "{name}: column {}", h.names[c]);
         }

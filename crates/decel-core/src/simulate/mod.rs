@@ -197,8 +197,8 @@ pub struct Options<'a> {
     pub summary_only: bool,
     /// Start from this state instead of the case's initial conditions (e.g. a trim).
     pub initial_state: Option<&'a [f64]>,
-    /// Leave the history's columns to be computed from [`RunResult::rows`] by [`history`]
-    /// when they are read: the history then has its names only.
+    /// Leave the history to be computed from [`RunResult::rows`] by [`history`] when it is
+    /// read: [`RunResult::history`] is then empty.
     pub defer_columns: bool,
 }
 
@@ -968,8 +968,13 @@ impl<'a> Run<'a> {
             forebody_oscillation: self.tracker.stabilisation.forebody.figures(),
             canopy_oscillation: self.tracker.stabilisation.canopy.figures(),
         };
-        let history = History { names: Layout::new(self.model).names, ..Default::default() };
-        RunResult { history, rows: self.rows, events: self.events, summary, departed_momentum: self.departed }
+        RunResult {
+            history: History::default(),
+            rows: self.rows,
+            events: self.events,
+            summary,
+            departed_momentum: self.departed,
+        }
     }
 }
 
