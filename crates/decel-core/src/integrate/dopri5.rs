@@ -56,6 +56,16 @@ const EXPO1: f64 = 0.2 - 0.75 * BETA;
 // Initial "previous error" of the PI controller (Hairer): no memory at the start.
 const FAC_OLD_INIT: f64 = 1e-4;
 
+/// Whether the last accepted step's dense output is fitted.
+#[derive(Clone, Copy, PartialEq, Debug)]
+enum DenseState {
+    Ready,
+    /// Not yet: its stages are kept for `prepare_dense`.
+    Pending,
+    /// Not, and a later (failed) trial step overwrote its stages.
+    Lost,
+}
+
 /// Dormand–Prince 5(4) with its stages, dense-output correction and controller state.
 pub(super) struct Dopri5 {
     rtol: f64,
@@ -70,6 +80,11 @@ pub(super) struct Dopri5 {
     err_scaled: Box<[f64]>,
     /// The last step's dense output: the Hermite cubic and the quartic correction h·Σ dᵢkᵢ.
     dense: Hermite,
+    /// Fit it only when the caller asks (`prepare_dense`); its state.
+    lazy: bool,
+    dense_state: DenseState,
+    /// The last accepted step's h as its stages used it (t − t_prev is rounded).
+    h_step: f64,
     /// Proposal for the next step.
     h: f64,
     fac_old: f64,
@@ -90,6 +105,9 @@ impl Dopri5 {
             y_stage: buf(),
             err_scaled: buf(),
             dense: Hermite::new(dim),
+            lazy: false,
+            dense_state: DenseState::Ready,
+            h_step: 0.0,
             h: h_init,
             fac_old: FAC_OLD_INIT,
             last_rejected: false,
@@ -102,9 +120,9 @@ impl Dopri5 {
     pub(super) fn stiffness_indicator(&self, core: &Core) -> f64 {
         let h = core.t - core.t_prev;
         let (mut num, mut den) = (0.0, 0.0);
-        for i in 0..core.dim {
-            num += (core.f[i] - self.k6[i]).powi(2);
-            den += (core.y[i] - self.y_stage[i]).powi(2);
+        for (((f, k6), y), y6) in core.f.iter().zip(&self.k6).zip(&core.y).zip(&self.y_stage) {
+            num += (f - k6).powi(2);
+            den += (y - y6).powi(2);
         }
         if den > 0.0 {
             h * (num / den).sqrt()
@@ -114,6 +132,19 @@ impl Dopri5 {
     }
 
     /// Continue with a step of `h` (from another method: `auto`'s switch back).
+    /// Fit the last accepted step's dense output from its stages unless it is (k1 is now
+    /// f_prev, k7 is f).
+    fn prepare(&mut self, core: &Core) {
+        if self.dense_state == DenseState::Ready {
+            return;
+        }
+        assert!(self.dense_state == DenseState::Pending, "dopri5: prepare_dense after a later step failed");
+        let k = [&core.f_prev, &self.k3, &self.k4, &self.k5, &self.k6, &core.f];
+        weigh(&mut self.dense.q, self.h_step, [D1, D3, D4, D5, D6, D7], k.map(|k| &k[..]));
+        self.dense.fit(core);
+        self.dense_state = DenseState::Ready;
+    }
+
     pub(super) fn take_over(&mut self, h: f64) {
         self.h = h;
         self.fac_old = FAC_OLD_INIT;
@@ -137,6 +168,7 @@ impl Stepper for Dopri5 {
         };
         self.fac_old = FAC_OLD_INIT;
         self.last_rejected = false;
+        self.dense_state = DenseState::Ready;
         Ok(())
     }
 
@@ -149,6 +181,10 @@ impl Stepper for Dopri5 {
         let t = core.t;
         let rtol = self.rtol;
         let mut rejected = 0u32;
+        if self.dense_state == DenseState::Pending {
+            // The trials below overwrite the stages it needs.
+            self.dense_state = DenseState::Lost;
+        }
         loop {
             let h_plan = self.h.min(core.h_max);
             if h_plan < h_min(t) {
@@ -217,10 +253,12 @@ impl Stepper for Dopri5 {
                 self.last_rejected = false;
                 self.h = h_new.min(core.h_max);
 
-                let k = [&core.f, &self.k3, &self.k4, &self.k5, &self.k6, &core.f_new];
-                weigh(&mut self.dense.q, h, [D1, D3, D4, D5, D6, D7], k.map(|k| &k[..]));
-                self.dense.fit(core, t_new - t);
+                self.h_step = h;
                 core.accept(t_new);
+                self.dense_state = DenseState::Pending;
+                if !self.lazy {
+                    self.prepare(core);
+                }
                 return Ok(StepReport { t_prev: t, t: t_new, rejected });
             }
             let h_new = h / (fac11 / SAFETY).min(1.0 / FAC_MIN);
@@ -234,7 +272,17 @@ impl Stepper for Dopri5 {
     /// Hairer's 4th-order continuous extension: the Hermite cubic plus the quartic
     /// correction of the step.
     fn dense(&self, core: &Core, th: f64, out: &mut [f64]) {
+        assert!(self.dense_state == DenseState::Ready, "dopri5: dense output of a lazy step before prepare_dense");
         self.dense.eval(&core.y_prev, th, out);
+    }
+
+    fn set_lazy_dense(&mut self, lazy: bool) {
+        self.lazy = lazy;
+    }
+
+    fn prepare_dense<S: OdeSystem>(&mut self, core: &mut Core, _sys: &S) -> Result<(), IntegrateError<S::Error>> {
+        self.prepare(core);
+        Ok(())
     }
 
     fn restart(&mut self, core: &Core, last_step: f64) {
@@ -245,6 +293,7 @@ impl Stepper for Dopri5 {
         }
         self.fac_old = FAC_OLD_INIT;
         self.last_rejected = false;
+        self.dense_state = DenseState::Ready;
     }
 
     fn h_next(&self) -> f64 {

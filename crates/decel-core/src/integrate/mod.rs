@@ -280,10 +280,10 @@ impl Hermite {
         Hermite { delta: buf(), r3: buf(), r4: buf(), q: buf() }
     }
 
-    /// Fit the cubic to the trial step of `core` before it is accepted; `h` is the step
-    /// as the accepted times give it (t1 − t0).
-    fn fit(&mut self, core: &Core, h: f64) {
-        hermite_fit(&mut self.delta, &mut self.r3, &mut self.r4, [&core.y, &core.f, &core.y_new, &core.f_new], h);
+    /// Fit the cubic to the last accepted step of `core`.
+    fn fit(&mut self, core: &Core) {
+        let from: [&[f64]; 4] = [&core.y_prev, &core.f_prev, &core.y, &core.f];
+        hermite_fit(&mut self.delta, &mut self.r3, &mut self.r4, from, core.t - core.t_prev);
     }
 
     /// The interpolant at θ in (0, 1) from the step's start `y0`.
@@ -709,6 +709,53 @@ mod tests {
                 assert_eq!(out, it.y_prev());
             }
         }
+    }
+
+    #[test]
+    fn lazy_dense_output_is_the_eager_one() {
+        // Dormand–Prince and RK4 fit a step's dense output only when asked: Kepler, asked
+        // in every third step, gives the same steps and bitwise the same dense values.
+        let e = 0.5;
+        for method in
+            [Method::DormandPrince54 { rtol: 1e-9, h_max: f64::INFINITY, h_init: 0.0 }, Method::Rk4 { h: 0.01 }]
+        {
+            let (mut eager, mut lazy) =
+                (Integrator::new(method, vec![1e-9; 4]), Integrator::new(method, vec![1e-9; 4]));
+            lazy.set_lazy_dense(true);
+            eager.init(&Kepler, 0.0, &kepler_exact(e, 0.0)).unwrap();
+            lazy.init(&Kepler, 0.0, &kepler_exact(e, 0.0)).unwrap();
+            let (mut a, mut b) = ([0.0; 4], [0.0; 4]);
+            for n in 0.. {
+                let r = eager.step(&Kepler, 2.0 * PI).unwrap();
+                let s = lazy.step(&Kepler, 2.0 * PI).unwrap();
+                assert_eq!((r.t, r.rejected), (s.t, s.rejected));
+                assert_eq!(eager.y(), lazy.y());
+                if n % 3 == 0 {
+                    lazy.prepare_dense(&Kepler).unwrap();
+                    lazy.prepare_dense(&Kepler).unwrap(); // the second call does nothing
+                    for th in [0.2, 0.5, 0.9] {
+                        let tm = r.t_prev + th * (r.t - r.t_prev);
+                        eager.dense(tm, &mut a);
+                        lazy.dense(tm, &mut b);
+                        assert_eq!(a, b, "{method:?}: step {n}, θ = {th}");
+                    }
+                }
+                if r.t >= 2.0 * PI {
+                    break;
+                }
+            }
+            assert_eq!(eager.counters().rhs_evaluations, lazy.counters().rhs_evaluations);
+        }
+    }
+
+    #[test]
+    #[should_panic(expected = "before prepare_dense")]
+    fn a_lazy_step_read_before_it_is_prepared_panics() {
+        let mut it = dp5(1e-6, 1e-6, 2);
+        it.set_lazy_dense(true);
+        it.init(&Oscillator, 0.0, &[1.0, 0.0]).unwrap();
+        let r = it.step(&Oscillator, 1.0).unwrap();
+        it.dense(0.5 * (r.t_prev + r.t), &mut [0.0; 2]);
     }
 
     #[test]

@@ -11,17 +11,40 @@ pub(super) struct Rk4 {
     y_stage: Box<[f64]>,
     /// The last step's cubic Hermite interpolant.
     dense: Hermite,
+    /// Fit it only when the caller asks (`prepare_dense`), and whether it is fitted.
+    lazy: bool,
+    dense_ready: bool,
 }
 
 impl Rk4 {
     pub(super) fn new(dim: usize, h: f64) -> Rk4 {
         let buf = || vec![0.0; dim].into_boxed_slice();
-        Rk4 { h, k2: buf(), k3: buf(), k4: buf(), y_stage: buf(), dense: Hermite::new(dim) }
+        Rk4 {
+            h,
+            k2: buf(),
+            k3: buf(),
+            k4: buf(),
+            y_stage: buf(),
+            dense: Hermite::new(dim),
+            lazy: false,
+            dense_ready: true,
+        }
+    }
+}
+
+impl Rk4 {
+    /// Fit the last step's interpolant unless it is.
+    fn prepare(&mut self, core: &Core) {
+        if !self.dense_ready {
+            self.dense.fit(core);
+            self.dense_ready = true;
+        }
     }
 }
 
 impl Stepper for Rk4 {
     fn init<S: OdeSystem>(&mut self, _core: &mut Core, _sys: &S) -> Result<(), IntegrateError<S::Error>> {
+        self.dense_ready = true;
         Ok(())
     }
 
@@ -50,17 +73,32 @@ impl Stepper for Rk4 {
         // The derivative at the new point: next step's k1 and the Hermite end slope.
         eval(sys, c, t_new, &core.y_new, &mut core.f_new)?;
         check_finite(t_new, &core.f_new)?;
-        self.dense.fit(core, t_new - t);
         core.accept(t_new);
+        self.dense_ready = false;
+        if !self.lazy {
+            self.prepare(core);
+        }
         Ok(StepReport { t_prev: t, t: t_new, rejected: 0 })
     }
 
     /// The cubic Hermite interpolant of (y_prev, f_prev, y, f), order 4 like the step.
     fn dense(&self, core: &Core, th: f64, out: &mut [f64]) {
+        assert!(self.dense_ready, "rk4: dense output of a lazy step before prepare_dense");
         self.dense.eval(&core.y_prev, th, out);
     }
 
-    fn restart(&mut self, _core: &Core, _last_step: f64) {}
+    fn restart(&mut self, _core: &Core, _last_step: f64) {
+        self.dense_ready = true;
+    }
+
+    fn set_lazy_dense(&mut self, lazy: bool) {
+        self.lazy = lazy;
+    }
+
+    fn prepare_dense<S: OdeSystem>(&mut self, core: &mut Core, _sys: &S) -> Result<(), IntegrateError<S::Error>> {
+        self.prepare(core);
+        Ok(())
+    }
 
     fn h_next(&self) -> f64 {
         self.h
