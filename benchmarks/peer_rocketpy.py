@@ -31,60 +31,36 @@ floor."""
 from __future__ import annotations
 
 import argparse
+import json
 import statistics
 import time
+from pathlib import Path
 
 import decel
 
 G0 = 9.80665
 EARTH_RADIUS = 20_926_435.0 * 0.3048  # the report's, as decel's atmosphere.rs
-PAYLOAD, CANOPY_N, LINES_N, DRAG_AREA, START, SPEED = 50.0, 19.6, 4.9, 3.5, 3000.0, 0.5
-# The canopy's normal force at 90 degrees. tests/long_descent.rs flies 1.2, with which the
+# The case, once: the payload and canopy that RocketPy flies are read from it. Its canopy's
+# normal force at 90 degrees is 2.4; tests/long_descent.rs flies 1.2, with which the
 # canopy's pitch (coning) pair is unstable (+0.166 +- 69.4i): Dormand-Prince then lifts
 # round-off into a 0.9 degree coning swing and lands 0.3 % early, a different descent from
 # RocketPy's. With 2.4 every mode decays (the script prints the slowest), so the descent is
 # the quiet, symmetric one on every integrator.
-CANOPY_CN90 = 2.4
-
-
-def zero3():
-    return [[[0.0]]]
+CASE = Path(__file__).with_name("peer_descent.json")
+_D = json.loads(CASE.read_text())
+PAYLOAD = _D["forebody"]["mass"]
+CANOPY_N, LINES_N = _D["decelerator"]["canopy_weight"], _D["decelerator"]["lines_weight"]
+DRAG_AREA = _D["decelerator"]["inflation"]["drag_area"][0]
+START, SPEED = _D["forebody"]["initial"]["position"][2], _D["forebody"]["initial"]["speed"]
 
 
 def case(integrator: str, rtol: float, output_interval: float = 1.0) -> decel.Case:
-    """The long descent of crates/decel-core/tests/long_descent.rs, started from rest at apogee,
-    with a canopy whose modes all decay (CANOPY_CN90)."""
-    d = {
-        "title": "peer descent",
-        "units": "si",
-        "run": {"t_end": 600.0, "min_altitude": 0.0, "output_interval": output_interval,
-                "integrator": integrator, "rtol": rtol, "atol": rtol},
-        "forebody": {
-            "mass": PAYLOAD,
-            "inertia": {"xx": 2.0, "yy": 3.0, "zz": 3.0},
-            "reference_area": 1.0,
-            "reference_length": 1.0,
-            "tether_point": [0.0, 0.0, 0.0],
-            "initial": {"position": [0.0, 0.0, START], "speed": SPEED, "flight_path_angle": -90.0, "euler": [0.0, 0.0, 0.0]},
-            "aero": {"roll": [0.0], "alpha_force": [0.0], "alpha_moment": [0.0], "mach": [0.0], "axisymmetric": True,
-                     "CA": zero3(), "CN": zero3(), "Cm": zero3()},
-        },
-        "decelerator": {
-            "nominal_diameter": 2.5,
-            "projected_diameter_ratio": 0.7,
-            "canopy_weight": CANOPY_N,
-            "lines_weight": LINES_N,
-            "inertia": {"xx": 0.5, "yy": 0.4},
-            "confluence_distance": 2.5,
-            "aero": {"alpha": [0.0, 90.0, 180.0], "mach": [0.0],
-                     "CA": [[1.0, 0.0, -1.0]], "CN": [[0.0, CANOPY_CN90, 0.0]], "Cm": [[0.0, -0.1, 0.0]]},
-            "inflation": {"mode": "table", "time": [0.0], "drag_area": [DRAG_AREA]},
-            "initial": {"speed": SPEED, "flight_path_angle": -90.0, "euler": [0.0, -90.0]},
-        },
-        "suspension_lines": {"count": 8, "length": 3.0, "load": [0.0, 2.0e3], "strain": [0.0, 0.1]},
-        "tether": {"count": 1, "unstretched_length": 5.0, "load": [0.0, 1.0e4], "strain": [0.0, 0.1],
-                   "damping_ratio": 0.2, "initial_elongation": 0.027},
-    }
+    """The case of benchmarks/peer_descent.json (the long descent of
+    crates/decel-core/tests/long_descent.rs, started from rest at apogee, with a canopy whose
+    modes all decay) with this integrator, tolerance and output interval; the core's own
+    profile, crates/decel-core/examples/peer_cost.rs, flies the same file."""
+    d = json.loads(CASE.read_text())
+    d["run"] |= {"output_interval": output_interval, "integrator": integrator, "rtol": rtol, "atol": rtol}
     return decel.Case.from_dict(d, name="peer descent")
 
 

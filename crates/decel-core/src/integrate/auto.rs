@@ -72,7 +72,7 @@ impl Auto {
     /// After an implicit step: switch back once the explicit method would be stable too.
     fn watch_implicit(&mut self, core: &Core) {
         let h = core.t - core.t_prev;
-        if h * self.implicit.rho <= EXPLICIT_STABLE_HRHO {
+        if h * self.implicit.spectral_radius() <= EXPLICIT_STABLE_HRHO {
             self.nonstiff_count += 1;
             if self.nonstiff_count >= NONSTIFF_STEPS {
                 self.stiff = false;

@@ -21,7 +21,10 @@
 // The published coefficients keep all their digits (the compiler rounds them).
 #![allow(clippy::excessive_precision)]
 
+mod linear;
+
 use super::{eval, first_non_finite, h_min, plan, Core, IntegrateError, OdeSystem, StepReport, Stepper};
+use linear::NewtonSystems;
 
 /// Radau IIA nodes and the constants of the transformed system (Hairer's RADAU5).
 struct Radau {
@@ -106,11 +109,8 @@ pub(super) struct Implicit {
     fnewt: f64,
     /// Jacobian, row-major `jac[i·n + j] = ∂fᵢ/∂yⱼ`.
     jac: Box<[f64]>,
-    e1: Box<[f64]>,
-    e2r: Box<[f64]>,
-    e2i: Box<[f64]>,
-    ip1: Box<[usize]>,
-    ip2: Box<[usize]>,
+    /// γ/h − J and (α + iβ)/h − J, factored.
+    lin: NewtonSystems,
     /// Stage increments Z and their transforms W = T⁻¹Z.
     z: [Box<[f64]>; 3],
     w: [Box<[f64]>; 3],
@@ -137,8 +137,8 @@ pub(super) struct Implicit {
     h_acc: f64,
     err_acc: f64,
     accepted_since_start: u64,
-    /// Spectral radius of J, estimated when J is evaluated (for `auto`'s switch back).
-    pub(super) rho: f64,
+    /// Spectral radius of J (NaN until [`Implicit::spectral_radius`] is asked for it).
+    rho: f64,
 }
 
 impl Implicit {
@@ -157,11 +157,7 @@ impl Implicit {
             atol: atol_t,
             fnewt,
             jac: mat(),
-            e1: mat(),
-            e2r: mat(),
-            e2i: mat(),
-            ip1: vec![0; n].into_boxed_slice(),
-            ip2: vec![0; n].into_boxed_slice(),
+            lin: NewtonSystems::new(n),
             z: [buf(), buf(), buf()],
             w: [buf(), buf(), buf()],
             fz: [buf(), buf(), buf()],
@@ -181,7 +177,7 @@ impl Implicit {
             h_acc: 0.0,
             err_acc: 1e-2,
             accepted_since_start: 0,
-            rho: f64::INFINITY,
+            rho: f64::NAN,
         }
     }
 
@@ -201,16 +197,26 @@ impl Implicit {
             self.y_stage[j] = ysafe;
         }
         core.counters.jacobians += 1;
+        self.lin.analyse(&self.jac);
         self.jac_current = true;
         self.jac_stale = false;
         self.lu_h = f64::NAN;
-        self.rho = self.spectral_radius(n);
+        self.rho = f64::NAN;
         Ok(())
+    }
+
+    /// |λ|max of the current J (for `auto`'s switch back), at its first use after J was
+    /// evaluated.
+    pub(super) fn spectral_radius(&mut self) -> f64 {
+        if self.rho.is_nan() {
+            self.rho = self.power_iteration(self.scal.len());
+        }
+        self.rho
     }
 
     /// |λ|max of J by power iteration: the geometric mean growth of ‖Jᵏv‖ over the last
     /// iterations (a complex pair makes the direction rotate but not the growth rate).
-    fn spectral_radius(&mut self, n: usize) -> f64 {
+    fn power_iteration(&mut self, n: usize) -> f64 {
         const ITERATIONS: usize = 12;
         const AVERAGED: usize = 6;
         let [_, v, jv] = &mut self.fz;
@@ -220,8 +226,8 @@ impl Implicit {
         let mut log_growth = 0.0;
         for it in 0..ITERATIONS {
             let vn = v.iter().map(|x| x * x).sum::<f64>().sqrt();
-            for i in 0..n {
-                jv[i] = (0..n).map(|j| self.jac[i * n + j] * v[j]).sum::<f64>() / vn;
+            for (jvi, row) in jv.iter_mut().zip(self.jac.chunks_exact(n)) {
+                *jvi = row.iter().zip(v.iter()).map(|(a, x)| a * x).sum::<f64>() / vn;
             }
             let g = jv.iter().map(|x| x * x).sum::<f64>().sqrt();
             if !(g > 0.0) || !g.is_finite() {
@@ -248,21 +254,8 @@ impl Implicit {
 
     /// Form and factor γ/h − J and (α + iβ)/h − J; false if either is singular.
     fn factor(&mut self, core: &mut Core, h: f64) -> bool {
-        let n = core.dim;
-        let (fac1, alphn, betan) = (self.k.gamma / h, self.k.alpha / h, self.k.beta / h);
-        for i in 0..n {
-            for j in 0..n {
-                let a = -self.jac[i * n + j];
-                self.e1[i * n + j] = a;
-                self.e2r[i * n + j] = a;
-                self.e2i[i * n + j] = 0.0;
-            }
-            self.e1[i * n + i] += fac1;
-            self.e2r[i * n + i] += alphn;
-            self.e2i[i * n + i] = betan;
-        }
         core.counters.factorisations += 1;
-        let ok = lu_real(n, &mut self.e1, &mut self.ip1) && lu_complex(n, &mut self.e2r, &mut self.e2i, &mut self.ip2);
+        let ok = self.lin.factor(&self.jac, self.k.gamma / h, self.k.alpha / h, self.k.beta / h);
         self.lu_h = if ok { h } else { f64::NAN };
         ok
     }
@@ -328,9 +321,9 @@ impl Implicit {
                 self.z[1][i] = ta(1) - alphn * w2 + betan * w3;
                 self.z[2][i] = ta(2) - betan * w2 - alphn * w3;
             }
-            solve_real(n, &self.e1, &self.ip1, &mut self.z[0]);
-            let [_, z2, z3] = &mut self.z;
-            solve_complex(n, &self.e2r, &self.e2i, &self.ip2, z2, z3);
+            let [z1, z2, z3] = &mut self.z;
+            self.lin.solve_real(&self.jac, z1);
+            self.lin.solve_complex(&self.jac, z2, z3);
             let mut dyno = 0.0;
             for i in 0..n {
                 let s = self.scal[i];
@@ -381,7 +374,7 @@ impl Implicit {
             self.fz[1][i] = f2;
             self.fz[0][i] = f2 + core.f[i];
         }
-        solve_real(n, &self.e1, &self.ip1, &mut self.fz[0]);
+        self.lin.solve_real(&self.jac, &mut self.fz[0]);
         let mut err = self.norm(&self.fz[0]);
         if err >= 1.0 && (self.first || self.reject) {
             // Hairer's second estimate, one more evaluation, for a first or retried step.
@@ -392,7 +385,7 @@ impl Implicit {
             for i in 0..n {
                 self.fz[0][i] = self.fz[2][i] + self.fz[1][i];
             }
-            solve_real(n, &self.e1, &self.ip1, &mut self.fz[0]);
+            self.lin.solve_real(&self.jac, &mut self.fz[0]);
             err = self.norm(&self.fz[0]);
         }
         Ok(if err.is_finite() { err.max(1e-10) } else { f64::INFINITY })
@@ -582,116 +575,6 @@ impl Stepper for Implicit {
     }
 }
 
-/// In-place LU with partial pivoting of the row-major n×n matrix `a`; `ip[k]` is the row
-/// swapped with row k. False if a pivot is zero (singular to working precision).
-fn lu_real(n: usize, a: &mut [f64], ip: &mut [usize]) -> bool {
-    for k in 0..n {
-        let p = (k..n).fold(k, |p, i| if a[i * n + k].abs() > a[p * n + k].abs() { i } else { p });
-        ip[k] = p;
-        if a[p * n + k] == 0.0 || !a[p * n + k].is_finite() {
-            return false;
-        }
-        if p != k {
-            // Only the active columns: the multipliers already stored stay with the
-            // row state they were made for, as the interleaved solve expects.
-            for j in k..n {
-                a.swap(k * n + j, p * n + j);
-            }
-        }
-        let inv = 1.0 / a[k * n + k];
-        for i in k + 1..n {
-            let m = a[i * n + k] * inv;
-            a[i * n + k] = m;
-            if m != 0.0 {
-                for j in k + 1..n {
-                    a[i * n + j] -= m * a[k * n + j];
-                }
-            }
-        }
-    }
-    true
-}
-
-/// Solve with the factors of [`lu_real`], in place.
-fn solve_real(n: usize, a: &[f64], ip: &[usize], b: &mut [f64]) {
-    for k in 0..n {
-        b.swap(k, ip[k]);
-        let bk = b[k];
-        for i in k + 1..n {
-            b[i] -= a[i * n + k] * bk;
-        }
-    }
-    for k in (0..n).rev() {
-        let mut s = b[k];
-        for j in k + 1..n {
-            s -= a[k * n + j] * b[j];
-        }
-        b[k] = s / a[k * n + k];
-    }
-}
-
-/// In-place LU with partial pivoting of the complex matrix `ar + i·ai` (row-major).
-fn lu_complex(n: usize, ar: &mut [f64], ai: &mut [f64], ip: &mut [usize]) -> bool {
-    for k in 0..n {
-        let modulus = |i: usize| ar[i * n + k].abs() + ai[i * n + k].abs();
-        let p = (k..n).fold(k, |p, i| if modulus(i) > modulus(p) { i } else { p });
-        ip[k] = p;
-        let (pr, pi) = (ar[p * n + k], ai[p * n + k]);
-        let den = pr * pr + pi * pi;
-        if den == 0.0 || !den.is_finite() {
-            return false;
-        }
-        if p != k {
-            for j in k..n {
-                ar.swap(k * n + j, p * n + j);
-                ai.swap(k * n + j, p * n + j);
-            }
-        }
-        // 1 / pivot
-        let (qr, qi) = (pr / den, -pi / den);
-        for i in k + 1..n {
-            let (xr, xi) = (ar[i * n + k], ai[i * n + k]);
-            let (mr, mi) = (xr * qr - xi * qi, xr * qi + xi * qr);
-            ar[i * n + k] = mr;
-            ai[i * n + k] = mi;
-            if mr != 0.0 || mi != 0.0 {
-                for j in k + 1..n {
-                    let (ur, ui) = (ar[k * n + j], ai[k * n + j]);
-                    ar[i * n + j] -= mr * ur - mi * ui;
-                    ai[i * n + j] -= mr * ui + mi * ur;
-                }
-            }
-        }
-    }
-    true
-}
-
-/// Solve with the factors of [`lu_complex`], the right-hand side `br + i·bi` in place.
-fn solve_complex(n: usize, ar: &[f64], ai: &[f64], ip: &[usize], br: &mut [f64], bi: &mut [f64]) {
-    for k in 0..n {
-        br.swap(k, ip[k]);
-        bi.swap(k, ip[k]);
-        let (xr, xi) = (br[k], bi[k]);
-        for i in k + 1..n {
-            let (mr, mi) = (ar[i * n + k], ai[i * n + k]);
-            br[i] -= mr * xr - mi * xi;
-            bi[i] -= mr * xi + mi * xr;
-        }
-    }
-    for k in (0..n).rev() {
-        let (mut sr, mut si) = (br[k], bi[k]);
-        for j in k + 1..n {
-            let (ur, ui) = (ar[k * n + j], ai[k * n + j]);
-            sr -= ur * br[j] - ui * bi[j];
-            si -= ur * bi[j] + ui * br[j];
-        }
-        let (pr, pi) = (ar[k * n + k], ai[k * n + k]);
-        let den = pr * pr + pi * pi;
-        br[k] = (sr * pr + si * pi) / den;
-        bi[k] = (si * pr - sr * pi) / den;
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::super::testkit::*;
@@ -741,45 +624,6 @@ mod tests {
         for (row, c) in a.iter().zip([k.c1, k.c2, 1.0]) {
             assert!((row.iter().sum::<f64>() - c).abs() < 1e-15);
         }
-    }
-
-    #[test]
-    fn lu_solves_real_and_complex_systems() {
-        // A 7×7 system that needs pivoting (zero leading entry), real and complex, against
-        // the residual: ‖Ax − b‖ at rounding level.
-        let n = 7;
-        let entry = |i: usize, j: usize| {
-            if i == 0 && j == 0 {
-                0.0
-            } else {
-                ((i * 7 + j * 3) % 11) as f64 - 5.0 + if i == j { 9.0 } else { 0.0 }
-            }
-        };
-        let a: Vec<f64> = (0..n * n).map(|k| entry(k / n, k % n)).collect();
-        let ai: Vec<f64> = (0..n * n).map(|k| ((k * 5) % 7) as f64 - 3.0).collect();
-        let b: Vec<f64> = (0..n).map(|i| i as f64 - 2.5).collect();
-        let bi: Vec<f64> = (0..n).map(|i| 1.0 + 0.5 * i as f64).collect();
-        let mut lu = a.clone();
-        let mut ip = vec![0; n];
-        assert!(lu_real(n, &mut lu, &mut ip));
-        let mut x = b.clone();
-        solve_real(n, &lu, &ip, &mut x);
-        for i in 0..n {
-            let r: f64 = (0..n).map(|j| a[i * n + j] * x[j]).sum::<f64>() - b[i];
-            assert!(r.abs() < 1e-12, "real residual {r}");
-        }
-        let (mut lr, mut li) = (a.clone(), ai.clone());
-        assert!(lu_complex(n, &mut lr, &mut li, &mut ip));
-        let (mut xr, mut xi) = (b.clone(), bi.clone());
-        solve_complex(n, &lr, &li, &ip, &mut xr, &mut xi);
-        for i in 0..n {
-            let rr: f64 = (0..n).map(|j| a[i * n + j] * xr[j] - ai[i * n + j] * xi[j]).sum::<f64>() - b[i];
-            let ri: f64 = (0..n).map(|j| a[i * n + j] * xi[j] + ai[i * n + j] * xr[j]).sum::<f64>() - bi[i];
-            assert!(rr.abs() < 1e-12 && ri.abs() < 1e-12, "complex residual {rr}, {ri}");
-        }
-        // A singular matrix is reported, not divided by.
-        let mut z = vec![1.0; n * n];
-        assert!(!lu_real(n, &mut z, &mut ip));
     }
 
     #[test]
