@@ -322,8 +322,8 @@ impl Implicit {
                 self.z[2][i] = ta(2) - betan * w2 - alphn * w3;
             }
             let [z1, z2, z3] = &mut self.z;
-            self.lin.solve_real(&self.jac, z1);
-            self.lin.solve_complex(&self.jac, z2, z3);
+            self.lin.solve_real(z1);
+            self.lin.solve_complex(z2, z3);
             let mut dyno = 0.0;
             for i in 0..n {
                 let s = self.scal[i];
@@ -374,7 +374,7 @@ impl Implicit {
             self.fz[1][i] = f2;
             self.fz[0][i] = f2 + core.f[i];
         }
-        self.lin.solve_real(&self.jac, &mut self.fz[0]);
+        self.lin.solve_real(&mut self.fz[0]);
         let mut err = self.norm(&self.fz[0]);
         if err >= 1.0 && (self.first || self.reject) {
             // Hairer's second estimate, one more evaluation, for a first or retried step.
@@ -385,7 +385,7 @@ impl Implicit {
             for i in 0..n {
                 self.fz[0][i] = self.fz[2][i] + self.fz[1][i];
             }
-            self.lin.solve_real(&self.jac, &mut self.fz[0]);
+            self.lin.solve_real(&mut self.fz[0]);
             err = self.norm(&self.fz[0]);
         }
         Ok(if err.is_finite() { err.max(1e-10) } else { f64::INFINITY })

@@ -2,28 +2,47 @@
 //! c = γ/h and the complex c = (α + iβ)/h, factored once per step size, solved a few times
 //! a step.
 //!
-//! * Kinematic rows are eliminated first, as RADAU5 does for second-order systems (its
-//!   M1 option), but found in J itself: a row of J that is a unit vector eⱼ (yᵢ' = yⱼ, a
-//!   position whose derivative is a velocity of the state) gives xᵢ = (bᵢ + xⱼ)/c, which
-//!   substituted into the other rows leaves the m = n − (kinematic rows) system
-//!   `(c − J_RR − J_RK·S/c)·x_R = b_R + J_RK·b_K/c` (S maps each kinematic row to its
-//!   source column). It is exactly the same system (only rounding differs), at (m/n)³ of
-//!   the factorisation's cost and (m/n)² of each solve's: for two rigid bodies 20 of 26.
+//! * J's structure is used, found in J itself at each evaluation (exact algebra on the
+//!   same matrix; only rounding differs):
+//!   - leading rows: a row whose nonzeros lie only in columns of earlier leading rows
+//!     (none at all to begin with: a body that neither turns nor is turned) is solved
+//!     first, xᵢ = (bᵢ + Σ Jᵢⱼxⱼ)/c, and its unknown moves to the other rows' right-hand
+//!     sides (block triangular);
+//!   - trailing rows, as RADAU5 does for second-order systems (its M1 option): a row with
+//!     one entry a, in the column of a kept unknown j (yᵢ' = yⱼ: a position whose
+//!     derivative is a velocity of the state), gives xᵢ = (bᵢ + a·xⱼ)/c after the kept
+//!     system is solved, and adds −J_ki·a/c to its column j.
+//!
+//!   The kept system has m unknowns, at (m/n)³ of the factorisation's cost and (m/n)² of
+//!   each solve's: for two rigid bodies at most 20 of 26, 12 on a quiet descent whose
+//!   forebody neither turns nor is turned.
 //! * LU with partial pivoting, whole rows swapped (P·A = L·U, as LAPACK's getrf), so both
 //!   triangular solves are dot products along contiguous rows; no allocation after `new`.
+
+/// A row's place in the elimination.
+#[derive(Clone, Copy, PartialEq)]
+enum Role {
+    Kept,
+    Leading,
+    Trailing,
+}
 
 /// The Newton matrices of one step size, factored, with the reduction that made them.
 pub(super) struct NewtonSystems {
     n: usize,
-    /// The kept unknowns (`free[..m]`) and each one's place in the reduced system.
+    role: Box<[Role]>,
+    /// Leading rows in the order they are solved.
+    lead: Box<[usize]>,
+    nl: usize,
+    /// The kept unknowns (`free[..m]`) and each one's place in the kept system.
     free: Box<[usize]>,
     m: usize,
     slot: Box<[usize]>,
-    /// Kinematic rows and the column each copies: `kin[..nk] = (i, j)` for yᵢ' = yⱼ.
-    kin: Box<[(usize, usize)]>,
-    nk: usize,
-    /// The real c and 1/c of the complex one, for the eliminated rows.
-    c_real: f64,
+    /// Trailing rows: `trail[..nt] = (i, j, a)` for yᵢ' = a·yⱼ.
+    trail: Box<[(usize, usize, f64)]>,
+    nt: usize,
+    /// 1/c of the real and of the complex system, for the eliminated rows.
+    inv_real: f64,
     c_inv: (f64, f64),
     /// LU factors (m×m, row-major) and their row swaps.
     lu1: Box<[f64]>,
@@ -31,72 +50,134 @@ pub(super) struct NewtonSystems {
     lu2r: Box<[f64]>,
     lu2i: Box<[f64]>,
     ip2: Box<[usize]>,
-    /// The reduced right-hand side (scratch).
+    /// J among the leading rows (`nl`×`nl`), and the kept rows' entries in the leading
+    /// then the trailing columns (`m`×(`nl` + `nt`)), gathered by [`NewtonSystems::analyse`].
+    lead_jac: Box<[f64]>,
+    couple: Box<[f64]>,
+    /// The kept right-hand side, and the eliminated unknowns gathered (scratch).
     xr: Box<[f64]>,
     xi: Box<[f64]>,
+    gr: Box<[f64]>,
+    gi: Box<[f64]>,
 }
 
-const NOT_KEPT: usize = usize::MAX;
+/// Σ aᵢbᵢ
+#[inline]
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+/// (a + ib)(c + id)
+#[inline]
+fn cmul((a, b): (f64, f64), (c, d): (f64, f64)) -> (f64, f64) {
+    (a * c - b * d, a * d + b * c)
+}
 
 impl NewtonSystems {
     pub(super) fn new(n: usize) -> NewtonSystems {
         let buf = || vec![0.0; n].into_boxed_slice();
         let mat = || vec![0.0; n * n].into_boxed_slice();
+        let index = || (0..n).collect::<Box<[usize]>>();
         NewtonSystems {
             n,
-            free: (0..n).collect(),
+            role: vec![Role::Kept; n].into_boxed_slice(),
+            lead: index(),
+            nl: 0,
+            free: index(),
             m: n,
-            slot: (0..n).collect(),
-            kin: vec![(0, 0); n].into_boxed_slice(),
-            nk: 0,
-            c_real: f64::NAN,
+            slot: index(),
+            trail: vec![(0, 0, 0.0); n].into_boxed_slice(),
+            nt: 0,
+            inv_real: f64::NAN,
             c_inv: (f64::NAN, f64::NAN),
             lu1: mat(),
             ip1: vec![0; n].into_boxed_slice(),
             lu2r: mat(),
             lu2i: mat(),
             ip2: vec![0; n].into_boxed_slice(),
+            lead_jac: mat(),
+            couple: mat(),
             xr: buf(),
             xi: buf(),
+            gr: buf(),
+            gi: buf(),
         }
     }
 
-    /// Find the kinematic rows of a new J (row-major n×n): rows equal to a unit vector eⱼ,
-    /// j ≠ i, whose column j is not itself such a row.
+    /// Sort the rows of a new J (row-major n×n) into leading, trailing and kept.
     pub(super) fn analyse(&mut self, jac: &[f64]) {
         let n = self.n;
-        let unit_column = |i: usize| -> Option<usize> {
-            let row = &jac[i * n..(i + 1) * n];
-            let j = row.iter().position(|&a| a != 0.0)?;
-            (j != i && row[j] == 1.0 && row[j + 1..].iter().all(|&a| a == 0.0)).then_some(j)
+        let row = |i: usize| &jac[i * n..(i + 1) * n];
+        self.role.fill(Role::Kept);
+        // Leading rows, to closure: zero diagonal, nonzeros only in leading columns.
+        self.nl = 0;
+        loop {
+            let before = self.nl;
+            for i in 0..n {
+                let r = row(i);
+                if self.role[i] == Role::Kept
+                    && r[i] == 0.0
+                    && r.iter().zip(self.role.iter()).all(|(&a, &q)| a == 0.0 || q == Role::Leading)
+                {
+                    self.role[i] = Role::Leading;
+                    self.lead[self.nl] = i;
+                    self.nl += 1;
+                }
+            }
+            if self.nl == before {
+                break;
+            }
+        }
+        // Trailing rows: one entry, off the diagonal, in a column that stays kept.
+        let single = |i: usize| -> Option<(usize, f64)> {
+            let r = row(i);
+            let j = r.iter().position(|&a| a != 0.0)?;
+            (j != i && r[j + 1..].iter().all(|&a| a == 0.0)).then_some((j, r[j]))
         };
-        self.nk = 0;
+        self.nt = 0;
         for i in 0..n {
-            if let Some(j) = unit_column(i) {
-                if unit_column(j).is_none() {
-                    self.kin[self.nk] = (i, j);
-                    self.nk += 1;
+            if self.role[i] != Role::Kept {
+                continue;
+            }
+            if let Some((j, a)) = single(i) {
+                if self.role[j] == Role::Kept && single(j).is_none() {
+                    self.trail[self.nt] = (i, j, a);
+                    self.nt += 1;
                 }
             }
         }
+        for &(i, _, _) in &self.trail[..self.nt] {
+            self.role[i] = Role::Trailing;
+        }
         self.m = 0;
         for i in 0..n {
-            if self.kin[..self.nk].iter().any(|&(k, _)| k == i) {
-                self.slot[i] = NOT_KEPT;
-            } else {
+            if self.role[i] == Role::Kept {
                 self.slot[i] = self.m;
                 self.free[self.m] = i;
                 self.m += 1;
             }
         }
+        let (nl, w) = (self.nl, self.nl + self.nt);
+        for (p, &i) in self.lead[..nl].iter().enumerate() {
+            for (q, &j) in self.lead[..nl].iter().enumerate() {
+                self.lead_jac[p * nl + q] = jac[i * n + j];
+            }
+        }
+        for (r, &i) in self.free[..self.m].iter().enumerate() {
+            let columns = self.lead[..nl].iter().copied().chain(self.trail[..self.nt].iter().map(|t| t.0));
+            for (q, j) in columns.enumerate() {
+                self.couple[r * w + q] = jac[i * n + j];
+            }
+        }
     }
 
-    /// Form and factor the reduced c − J for c = γ/h (real) and c = α/h + iβ/h; false if
+    /// Form and factor the kept c − J for c = γ/h (real) and c = α/h + iβ/h; false if
     /// either is singular.
     pub(super) fn factor(&mut self, jac: &[f64], gamma_h: f64, alpha_h: f64, beta_h: f64) -> bool {
         let (n, m) = (self.n, self.m);
         let den = alpha_h * alpha_h + beta_h * beta_h;
         let (qr, qi) = (alpha_h / den, -beta_h / den);
+        let inv_real = 1.0 / gamma_h;
         for (r, &i) in self.free[..m].iter().enumerate() {
             let (jrow, row1) = (&jac[i * n..(i + 1) * n], &mut self.lu1[r * m..(r + 1) * m]);
             let (row2r, row2i) = (&mut self.lu2r[r * m..(r + 1) * m], &mut self.lu2i[r * m..(r + 1) * m]);
@@ -108,59 +189,69 @@ impl NewtonSystems {
             row1[r] += gamma_h;
             row2r[r] += alpha_h;
             row2i[r] = beta_h;
-            // The eliminated rows: −J_ik·(x_k = (b_k + x_j)/c) adds −J_ik/c at column j.
-            for &(k, j) in &self.kin[..self.nk] {
-                let (a, c) = (jrow[k], self.slot[j]);
-                row1[c] -= a / gamma_h;
-                row2r[c] -= a * qr;
-                row2i[c] -= a * qi;
+            // −J_ik·x_k with x_k = (b_k + a·x_j)/c: −J_ik·a/c at column j.
+            for &(k, j, a) in &self.trail[..self.nt] {
+                let (e, c) = (jrow[k] * a, self.slot[j]);
+                row1[c] -= e * inv_real;
+                row2r[c] -= e * qr;
+                row2i[c] -= e * qi;
             }
         }
-        self.c_real = gamma_h;
+        self.inv_real = inv_real;
         self.c_inv = (qr, qi);
         lu_real(m, &mut self.lu1, &mut self.ip1) && lu_complex(m, &mut self.lu2r, &mut self.lu2i, &mut self.ip2)
     }
 
     /// Solve (γ/h − J)·x = b in place.
-    pub(super) fn solve_real(&mut self, jac: &[f64], b: &mut [f64]) {
-        let (n, m, c) = (self.n, self.m, self.c_real);
-        let kin = &self.kin[..self.nk];
+    pub(super) fn solve_real(&mut self, b: &mut [f64]) {
+        let (m, nl, nt, q) = (self.m, self.nl, self.nt, self.inv_real);
+        let w = nl + nt;
+        // The leading unknowns in order, then the trailing rows' b/c: what the kept rows
+        // take from the eliminated columns is one dot product each.
+        for (p, &i) in self.lead[..nl].iter().enumerate() {
+            self.gr[p] = (b[i] + dot(&self.lead_jac[p * nl..p * nl + p], &self.gr[..p])) * q;
+            b[i] = self.gr[p];
+        }
+        for (g, &(k, _, _)) in self.gr[nl..w].iter_mut().zip(&self.trail[..nt]) {
+            *g = b[k] * q;
+        }
         for (r, &i) in self.free[..m].iter().enumerate() {
-            let jrow = &jac[i * n..(i + 1) * n];
-            self.xr[r] = b[i] + kin.iter().map(|&(k, _)| jrow[k] * b[k]).sum::<f64>() / c;
+            self.xr[r] = b[i] + dot(&self.couple[r * w..(r + 1) * w], &self.gr[..w]);
         }
         solve_real(m, &self.lu1, &self.ip1, &mut self.xr[..m]);
         for (r, &i) in self.free[..m].iter().enumerate() {
             b[i] = self.xr[r];
         }
-        for &(k, j) in kin {
-            b[k] = (b[k] + b[j]) / c;
+        for &(k, j, a) in &self.trail[..nt] {
+            b[k] = (b[k] + a * b[j]) * q;
         }
     }
 
-    /// Solve ((α + iβ)/h − J)·(xr + i·xi) = br + i·bi in place.
-    pub(super) fn solve_complex(&mut self, jac: &[f64], br: &mut [f64], bi: &mut [f64]) {
-        let (n, m, (qr, qi)) = (self.n, self.m, self.c_inv);
-        let kin = &self.kin[..self.nk];
+    /// Solve ((α + iβ)/h − J)·(xr + i·xi) = br + i·bi in place, as [`Self::solve_real`].
+    pub(super) fn solve_complex(&mut self, br: &mut [f64], bi: &mut [f64]) {
+        let (m, nl, nt, q) = (self.m, self.nl, self.nt, self.c_inv);
+        let w = nl + nt;
+        for (p, &i) in self.lead[..nl].iter().enumerate() {
+            let row = &self.lead_jac[p * nl..p * nl + p];
+            let s = (br[i] + dot(row, &self.gr[..p]), bi[i] + dot(row, &self.gi[..p]));
+            (self.gr[p], self.gi[p]) = cmul(s, q);
+            (br[i], bi[i]) = (self.gr[p], self.gi[p]);
+        }
+        for (p, &(k, _, _)) in self.trail[..nt].iter().enumerate() {
+            (self.gr[nl + p], self.gi[nl + p]) = cmul((br[k], bi[k]), q);
+        }
         for (r, &i) in self.free[..m].iter().enumerate() {
-            let jrow = &jac[i * n..(i + 1) * n];
-            let (mut sr, mut si) = (0.0, 0.0);
-            for &(k, _) in kin {
-                sr += jrow[k] * br[k];
-                si += jrow[k] * bi[k];
-            }
-            self.xr[r] = br[i] + sr * qr - si * qi;
-            self.xi[r] = bi[i] + sr * qi + si * qr;
+            let row = &self.couple[r * w..(r + 1) * w];
+            self.xr[r] = br[i] + dot(row, &self.gr[..w]);
+            self.xi[r] = bi[i] + dot(row, &self.gi[..w]);
         }
         solve_complex(m, &self.lu2r, &self.lu2i, &self.ip2, &mut self.xr[..m], &mut self.xi[..m]);
         for (r, &i) in self.free[..m].iter().enumerate() {
             br[i] = self.xr[r];
             bi[i] = self.xi[r];
         }
-        for &(k, j) in kin {
-            let (sr, si) = (br[k] + br[j], bi[k] + bi[j]);
-            br[k] = sr * qr - si * qi;
-            bi[k] = sr * qi + si * qr;
+        for &(k, j, a) in &self.trail[..nt] {
+            (br[k], bi[k]) = cmul((br[k] + a * br[j], bi[k] + a * bi[j]), q);
         }
     }
 }
@@ -327,53 +418,54 @@ mod tests {
     }
 
     #[test]
-    fn the_kinematic_rows_are_eliminated_and_the_solution_is_the_full_systems() {
-        // J of a second-order system: y0' = y3, y1' = y4 (kinematic), y2' = y2 + y5 (not:
-        // two entries), y6' = y0 (its column is kinematic itself: kept), the rest a dense
-        // block. Solved reduced against the full complex system by the plain LU: equal to
-        // rounding, and the reduced system is n − 2.
-        let n = 7;
-        let mut jac: Vec<f64> = (0..n * n).map(|k| 0.3 * entry(k / n, k % n)).collect();
-        let unit = |jac: &mut Vec<f64>, i: usize, j: usize| {
+    fn the_structured_rows_are_eliminated_and_the_solution_is_the_full_systems() {
+        // J (9×9): y7' = 0 and y8' = 0.7·y7 (leading: a body that does not turn), y0' = y3
+        // and y1' = 2·y4 (trailing), y2' = y2 + y5 (kept: two entries), y6' = y0 (kept: its
+        // column is trailing), rows 3–5 dense (and fed by the leading unknowns). Solved
+        // reduced against the full system by the plain LU, real and complex: equal to
+        // rounding, with a kept system of 5.
+        let n = 9;
+        let mut jac: Vec<f64> = (0..n * n).map(|k| 0.3 * entry(k / n % 7, k % n % 7) + 0.01 * (k % n) as f64).collect();
+        let mut only = |i: usize, entries: &[(usize, f64)]| {
             jac[i * n..(i + 1) * n].fill(0.0);
-            jac[i * n + j] = 1.0;
+            for &(j, a) in entries {
+                jac[i * n + j] = a;
+            }
         };
-        unit(&mut jac, 0, 3);
-        unit(&mut jac, 1, 4);
-        unit(&mut jac, 6, 0);
-        jac[2 * n..3 * n].fill(0.0);
-        jac[2 * n + 2] = 1.0;
-        jac[2 * n + 5] = 1.0;
+        only(7, &[]);
+        only(8, &[(7, 0.7)]);
+        only(0, &[(3, 1.0)]);
+        only(1, &[(4, 2.0)]);
+        only(2, &[(2, 1.0), (5, 1.0)]);
+        only(6, &[(0, 1.0)]);
         let mut sys = NewtonSystems::new(n);
         sys.analyse(&jac);
-        assert_eq!((sys.nk, sys.m), (2, 5));
-        assert_eq!(&sys.kin[..2], &[(0, 3), (1, 4)]);
+        assert_eq!((sys.nl, sys.nt, sys.m), (2, 2, 5));
+        assert_eq!(&sys.lead[..2], &[7, 8]);
+        assert_eq!(&sys.trail[..2], &[(0, 3, 1.0), (1, 4, 2.0)]);
         let (g, al, be) = (2.7, 1.9, 1.4);
         assert!(sys.factor(&jac, g, al, be));
         let b: Vec<f64> = (0..n).map(|i| i as f64 - 2.5).collect();
         let bi: Vec<f64> = (0..n).map(|i| 1.0 + 0.5 * i as f64).collect();
         // Reference: the full matrices with the plain LU.
-        let full = |c: f64| -> Vec<f64> { (0..n * n).map(|k| if k / n == k % n { c } else { 0.0 } - jac[k]).collect() };
+        let diagonal = |c: f64| -> Vec<f64> { (0..n * n).map(|k| if k / n == k % n { c } else { 0.0 }).collect() };
+        let minus_j = |d: Vec<f64>| -> Vec<f64> { d.iter().zip(&jac).map(|(d, j)| d - j).collect() };
+        let close =
+            |x: &[f64], x_ref: &[f64]| x.iter().zip(x_ref).all(|(u, v)| (u - v).abs() < 1e-13 * v.abs().max(1.0));
         let mut ip = vec![0; n];
-        let mut a1 = full(g);
+        let mut a1 = minus_j(diagonal(g));
         assert!(lu_real(n, &mut a1, &mut ip));
         let mut x_ref = b.clone();
         solve_real(n, &a1, &ip, &mut x_ref);
         let mut x = b.clone();
-        sys.solve_real(&jac, &mut x);
-        for (u, v) in x.iter().zip(&x_ref) {
-            assert!((u - v).abs() < 1e-13 * v.abs().max(1.0), "real {x:?} vs {x_ref:?}");
-        }
-        let (mut a2r, mut a2i) =
-            (full(al), (0..n * n).map(|k| if k / n == k % n { be } else { 0.0 }).collect::<Vec<_>>());
+        sys.solve_real(&mut x);
+        assert!(close(&x, &x_ref), "real {x:?} vs {x_ref:?}");
+        let (mut a2r, mut a2i) = (minus_j(diagonal(al)), diagonal(be));
         assert!(lu_complex(n, &mut a2r, &mut a2i, &mut ip));
         let (mut xr_ref, mut xi_ref) = (b.clone(), bi.clone());
         solve_complex(n, &a2r, &a2i, &ip, &mut xr_ref, &mut xi_ref);
         let (mut xr, mut xi) = (b.clone(), bi.clone());
-        sys.solve_complex(&jac, &mut xr, &mut xi);
-        for i in 0..n {
-            assert!((xr[i] - xr_ref[i]).abs() < 1e-13 * xr_ref[i].abs().max(1.0), "re {xr:?} vs {xr_ref:?}");
-            assert!((xi[i] - xi_ref[i]).abs() < 1e-13 * xi_ref[i].abs().max(1.0), "im {xi:?} vs {xi_ref:?}");
-        }
+        sys.solve_complex(&mut xr, &mut xi);
+        assert!(close(&xr, &xr_ref) && close(&xi, &xi_ref), "{xr:?} {xi:?} vs {xr_ref:?} {xi_ref:?}");
     }
 }
