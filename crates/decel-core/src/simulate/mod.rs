@@ -362,7 +362,7 @@ impl<'a> Run<'a> {
     fn record(&mut self, t: f64, y: &[f64]) -> Result<(), RunError> {
         let sample = rows::sample(self.model, &self.sys.disc, t, y, &mut self.spare)?;
         self.tracker.observe(&sample);
-        self.rows.push(t, y, &self.sys.disc, self.tracker.stabilisation.values());
+        self.rows.push(t, y, &self.sys.disc, self.tracker.stabilisation.values(), self.model.decelerators.len());
         Ok(())
     }
 

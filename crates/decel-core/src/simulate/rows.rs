@@ -68,7 +68,7 @@ impl Rows {
     /// Add a row. One at the time of the last (an event on an output time) replaces it, so
     /// times increase strictly and the row shows the state after the event; a summary-only
     /// store keeps only the newest.
-    pub(crate) fn push(&mut self, t: f64, y: &[f64], disc: &Discrete, signed: [f64; 2]) {
+    pub(crate) fn push(&mut self, t: f64, y: &[f64], disc: &Discrete, signed: [f64; 2], decelerators: usize) {
         let replace = self.t.last().is_some_and(|lt| (t - lt).abs() <= 1e-12 * t.abs().max(1.0));
         if self.keep_last || replace {
             self.pop();
@@ -77,7 +77,9 @@ impl Rows {
         self.t.push(t);
         self.states.extend_from_slice(y);
         self.signed.push(signed);
-        if self.modes.last().is_none_or(|(_, m)| m != disc) {
+        // Only the model's decelerators' modes can differ (the rest keep their defaults).
+        let same = |m: &Discrete| m.forebody == disc.forebody && m.decelerators[..decelerators] == disc.decelerators[..decelerators];
+        if self.modes.last().is_none_or(|(_, m)| !same(m)) {
             self.modes.push((i, *disc));
         }
     }
