@@ -253,6 +253,8 @@ pub struct Layout {
     mirror: bool,
     /// Scratch: one catalogue row per decelerator.
     rows: Vec<Vec<f64>>,
+    /// The layout is the catalogue itself (one decelerator).
+    identity: bool,
 }
 
 /// The `tension_total` column's description.
@@ -268,6 +270,7 @@ impl Layout {
             sources: vec![],
             mirror: model.forebody.aero.mirror,
             rows: vec![vec![0.0; COLUMNS.len()]; n.max(1)],
+            identity: n == 1,
         };
         let mut push = |name: String, dim: Dimension, doc: &'static str, src: Source| {
             layout.names.push(name);
@@ -300,9 +303,16 @@ impl Layout {
 
     /// One output row of this layout from a snapshot.
     pub(crate) fn fill(&mut self, s: &Snapshot, disc: &Discrete, signed: [f64; 2], out: &mut [f64]) {
+        let single = self.identity;
         for (k, row) in self.rows.iter_mut().enumerate().take(s.count.max(1)) {
+            // One decelerator: the catalogue is the layout, written in place.
+            let row = if single { &mut *out } else { row.as_mut_slice() };
             fill_row(&make_row(s, disc, self.mirror, k, signed), row);
             let phase = disc.decelerators[k].lifecycle;
+            if matches!(phase, Lifecycle::Attached | Lifecycle::Free) {
+                // Nothing is blank.
+                continue;
+            }
             for (v, c) in row.iter_mut().zip(COLUMNS) {
                 let blank = match c.scope {
                     Scope::Forebody => false,
@@ -313,6 +323,9 @@ impl Layout {
                     *v = f64::NAN;
                 }
             }
+        }
+        if single {
+            return;
         }
         for (o, src) in out.iter_mut().zip(&self.sources) {
             *o = match *src {

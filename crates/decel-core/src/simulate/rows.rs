@@ -78,7 +78,9 @@ impl Rows {
         self.states.extend_from_slice(y);
         self.signed.push(signed);
         // Only the model's decelerators' modes can differ (the rest keep their defaults).
-        let same = |m: &Discrete| m.forebody == disc.forebody && m.decelerators[..decelerators] == disc.decelerators[..decelerators];
+        let same = |m: &Discrete| {
+            m.forebody == disc.forebody && m.decelerators[..decelerators] == disc.decelerators[..decelerators]
+        };
         if self.modes.last().is_none_or(|(_, m)| !same(m)) {
             self.modes.push((i, *disc));
         }
@@ -159,7 +161,8 @@ pub fn history(model: &Model, rows: &Rows, states: bool) -> (History, Option<Run
     let mut layout = Layout::new(model);
     let mut history = History {
         names: layout.names.clone(),
-        columns: vec![Vec::with_capacity(rows.len()); layout.names.len()],
+        // (vec![v; n] would clone v without its capacity.)
+        columns: (0..layout.names.len()).map(|_| Vec::with_capacity(rows.len())).collect(),
         ..Default::default()
     };
     let mut snapshot = Snapshot::default();
