@@ -48,6 +48,45 @@ pub struct ForebodyAero {
     /// CY, Cl, Cn; None for an axisymmetric body [OPSYM].
     pub lateral: Option<Box<[Table3; 3]>>,
     pub damping: Damping,
+    /// What a lookup can skip, from [`ForebodyAero::prepared`] (the default skips nothing).
+    pub shortcuts: Shortcuts,
+}
+
+/// Work a lookup of the forebody's coefficients can leave out, found once from its tables.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Shortcuts {
+    /// The moment's α grid is the force's: one search serves both.
+    pub shared_alpha: bool,
+    /// No value depends on the roll angle (no lateral tables; roll dropped from every
+    /// table as degenerate) and no roll angle leaves its grid: the lookup needs no roll.
+    pub roll_free: bool,
+    /// CA, CN and Cm share one α search and one two-dimensional layout: one set of
+    /// corners serves the three ([`Table3::corners`]).
+    pub static_corners: bool,
+    /// The damping tables Cmq and Cnr share one two-dimensional layout.
+    pub damping_corners: bool,
+}
+
+/// The values of tables of one layout at one lookup, the index work done once when
+/// `shared` (the layouts known equal) and the kernel allows it, else table by table.
+#[inline(always)]
+fn eval_all<const K: usize>(tables: [&Table3; K], shared: bool, l0: Loc, l1: Loc, l2: Loc) -> [f64; K] {
+    match tables[0].corners(l0, l1, l2) {
+        Some(c) if shared => tables.map(|t| t.eval_corners(&c)),
+        _ => tables.map(|t| t.eval_loc(l0, l1, l2)),
+    }
+}
+
+/// Whether tables have one two-dimensional layout.
+fn one_layout(tables: &[&Table3]) -> bool {
+    tables[0].layout().is_some() && tables.iter().all(|t| t.layout() == tables[0].layout())
+}
+
+/// Whether every roll angle −π…π (0…π for a mirror) lies on a roll grid.
+fn roll_inside(grid: &Grid, mirror: bool) -> bool {
+    let p = grid.points();
+    let low = if mirror { 0.0 } else { -std::f64::consts::PI };
+    p.len() == 1 || (p[0] <= low && p[p.len() - 1] >= std::f64::consts::PI)
 }
 
 /// Coefficients at one flight condition.
@@ -67,21 +106,46 @@ pub struct ForebodyCoefficients {
 }
 
 impl ForebodyAero {
+    /// The same tables with their [`Shortcuts`] found.
+    pub fn prepared(mut self) -> ForebodyAero {
+        let free = |t: &Table3| !t.depends_on(1);
+        let damping_free = match &self.damping {
+            Damping::Constant(_) => true,
+            Damping::Tables { roll, mirror, tables, .. } => roll_inside(roll, *mirror) && tables.iter().all(free),
+        };
+        let shared_alpha = self.alpha_force.points() == self.alpha_moment.points();
+        self.shortcuts = Shortcuts {
+            shared_alpha,
+            static_corners: shared_alpha && one_layout(&[&self.ca, &self.cn, &self.cm]),
+            damping_corners: matches!(&self.damping, Damping::Tables { tables, .. } if one_layout(&[&tables[1], &tables[2]])),
+            roll_free: self.lateral.is_none()
+                && [&self.ca, &self.cn, &self.cm].into_iter().all(free)
+                && roll_inside(&self.roll, self.mirror)
+                && damping_free,
+        };
+        self
+    }
+
     /// Look up every coefficient at Mach `mach`, total angle of attack `alpha` and
     /// aerodynamic roll angle `roll` (−π…π), applying the mirror symmetry.
     #[inline]
     pub fn coefficients(&self, mach: f64, alpha: f64, roll: f64) -> ForebodyCoefficients {
         let (roll_lookup, sign) = if self.mirror && roll < 0.0 { (-roll, -1.0) } else { (roll, 1.0) };
+        let sc = self.shortcuts;
+        // Roll free: no value depends on the roll and it is never clamped (any roll reads
+        // as a node, which a NaN roll cannot be, but a NaN velocity has a NaN α too).
+        let on_node = Loc { i: 0, frac: 0.0, clamped: false };
         let lm = self.mach.locate(mach);
-        let lr = self.roll.locate(roll_lookup);
+        let lr = if sc.roll_free { on_node } else { self.roll.locate(roll_lookup) };
         let lf = self.alpha_force.locate(alpha);
-        let la = self.alpha_moment.locate(alpha);
-        let mut c = ForebodyCoefficients {
-            ca: self.ca.eval_loc(lm, lr, lf),
-            cn: self.cn.eval_loc(lm, lr, lf),
-            cm: self.cm.eval_loc(lm, lr, la),
-            ..Default::default()
-        };
+        let la = if sc.shared_alpha { lf } else { self.alpha_moment.locate(alpha) };
+        let mut c = ForebodyCoefficients::default();
+        if sc.static_corners {
+            [c.ca, c.cn, c.cm] = eval_all([&self.ca, &self.cn, &self.cm], true, lm, lr, lf);
+        } else {
+            [c.ca, c.cn] = eval_all([&self.ca, &self.cn], false, lm, lr, lf);
+            c.cm = self.cm.eval_loc(lm, lr, la);
+        }
         if let Some(t) = &self.lateral {
             c.cy = sign * t[0].eval_loc(lm, lr, lf);
             c.cl = sign * t[1].eval_loc(lm, lr, la);
@@ -96,10 +160,10 @@ impl ForebodyAero {
             Damping::Tables { mach: gm, roll: gr, alpha: ga, mirror, tables } => {
                 // Damping is looked up at |φ| with no change of sign (model.md 6).
                 let r = if *mirror { roll.abs() } else { roll };
-                let (m, r, a) = (gm.locate(mach), gr.locate(r), ga.locate(alpha));
+                let r = if sc.roll_free { on_node } else { gr.locate(r) };
+                let (m, a) = (gm.locate(mach), ga.locate(alpha));
                 c.clp = tables[0].eval_loc(m, r, a);
-                c.cmq = tables[1].eval_loc(m, r, a);
-                c.cnr = tables[2].eval_loc(m, r, a);
+                [c.cmq, c.cnr] = eval_all([&tables[1], &tables[2]], sc.damping_corners, m, r, a);
                 if m.clamped || r.clamped || a.clamped {
                     c.clamped |= clamp::FOREBODY_DAMPING;
                 }
@@ -168,12 +232,29 @@ pub fn cross_flow(v: &Vec3) -> (f64, f64, f64) {
 /// and speed of sound `a`, for reference area `s` and length `d`.
 #[inline]
 pub fn forebody_loads(aero: &ForebodyAero, v: &Vec3, omega: &Vec3, rho: f64, a: f64, s: f64, d: f64) -> ForebodyLoads {
+    forebody_loads_with(aero, v, omega, rho, a, s, d, true)
+}
+
+/// [`forebody_loads`]; without `want_roll` the roll angle [`ForebodyLoads::roll`] is left
+/// 0 when the lookup has no use for it ([`Shortcuts::roll_free`]: the derivative's case).
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+pub fn forebody_loads_with(
+    aero: &ForebodyAero,
+    v: &Vec3,
+    omega: &Vec3,
+    rho: f64,
+    a: f64,
+    s: f64,
+    d: f64,
+    want_roll: bool,
+) -> ForebodyLoads {
     let speed = v.norm();
     if speed == 0.0 {
         return ForebodyLoads::default();
     }
     let (alpha, sr, cr) = cross_flow(v);
-    let roll = roll_angle(v);
+    let roll = if want_roll || !aero.shortcuts.roll_free { roll_angle(v) } else { 0.0 };
     let mach = speed / a;
     let qbar = 0.5 * rho * speed * speed;
     let c = aero.coefficients(mach, alpha, roll);
@@ -260,7 +341,9 @@ mod tests {
             cm: flat(cm),
             lateral: Some(Box::new([flat(cy), flat(cl), flat(cnn)])),
             damping: Damping::Constant([0.0; 3]),
+            shortcuts: Shortcuts::default(),
         }
+        .prepared()
     }
 
     #[test]

@@ -68,13 +68,23 @@ impl AirState {
 }
 
 /// One layer of the standard: base geopotential altitude (m'), lapse rate (K/m'),
-/// base temperature (K) and base pressure (Pa).
+/// base temperature (K) and base pressure (Pa), with the constants its formulas divide by
+/// (computed once, the same operations as at run time, so the values are bit for bit).
 #[derive(Clone, Copy, Debug)]
 struct Layer {
     h_base: f64,
     lapse: f64,
     t_base: f64,
     p_base: f64,
+    /// R·Tb, J/kg.
+    rt_base: f64,
+    /// The power law's exponent −g0/(R·L) (0 in an isothermal layer).
+    power: f64,
+}
+
+const fn layer(h_base: f64, lapse: f64, t_base: f64, p_base: f64) -> Layer {
+    let power = if lapse == 0.0 { 0.0 } else { -G0 / (R_AIR * lapse) };
+    Layer { h_base, lapse, t_base, p_base, rt_base: R_AIR * t_base, power }
 }
 
 /// The eight layers below 90 km. Base temperatures are the standard's defined values;
@@ -82,14 +92,14 @@ struct Layer {
 /// f64), and the test `layer_bases_match_the_hydrostatic_chain` recomputes them.
 #[rustfmt::skip]
 const LAYERS: [Layer; 8] = [
-    Layer { h_base: 0.0, lapse: -0.0065, t_base: 288.15, p_base: 101_325.0 },
-    Layer { h_base: 11_000.0, lapse: 0.0, t_base: 216.65, p_base: 22_632.063_973_462_922 },
-    Layer { h_base: 20_000.0, lapse: 0.001, t_base: 216.65, p_base: 5_474.888_669_677_776 },
-    Layer { h_base: 32_000.0, lapse: 0.0028, t_base: 228.65, p_base: 868.018_684_755_228_6 },
-    Layer { h_base: 47_000.0, lapse: 0.0, t_base: 270.65, p_base: 110.906_305_554_966_02 },
-    Layer { h_base: 52_000.0, lapse: -0.002, t_base: 270.65, p_base: 59.000_940_774_628_96 },
-    Layer { h_base: 61_000.0, lapse: -0.004, t_base: 252.65, p_base: 18.210_073_740_558_613 },
-    Layer { h_base: 79_000.0, lapse: 0.0, t_base: 180.65, p_base: 1.037_711_753_931_311_2 },
+    layer(0.0, -0.0065, 288.15, 101_325.0),
+    layer(11_000.0, 0.0, 216.65, 22_632.063_973_462_922),
+    layer(20_000.0, 0.001, 216.65, 5_474.888_669_677_776),
+    layer(32_000.0, 0.0028, 228.65, 868.018_684_755_228_6),
+    layer(47_000.0, 0.0, 270.65, 110.906_305_554_966_02),
+    layer(52_000.0, -0.002, 270.65, 59.000_940_774_628_96),
+    layer(61_000.0, -0.004, 252.65, 18.210_073_740_558_613),
+    layer(79_000.0, 0.0, 180.65, 1.037_711_753_931_311_2),
 ];
 
 /// Geopotential altitude H (m') from geometric altitude Z (m), with the standard's r0.
@@ -104,13 +114,13 @@ pub fn geopotential_altitude(geometric_altitude_m: f64) -> f64 {
 fn layer_t_p(layer: &Layer, h: f64) -> (f64, f64) {
     let dh = h - layer.h_base;
     if layer.lapse == 0.0 {
-        let p = layer.p_base * (-G0 * dh / (R_AIR * layer.t_base)).exp();
+        let p = layer.p_base * (-G0 * dh / layer.rt_base).exp();
         (layer.t_base, p)
     } else {
         let t = layer.t_base + layer.lapse * dh;
         // (T/Tb)^k as exp(k ln(T/Tb)): |k ln(T/Tb)| < 2 over the model's range, so this is
         // within a few ulps of powf at half its cost.
-        let p = layer.p_base * ((-G0 / (R_AIR * layer.lapse)) * (t / layer.t_base).ln()).exp();
+        let p = layer.p_base * (layer.power * (t / layer.t_base).ln()).exp();
         (t, p)
     }
 }
@@ -126,12 +136,7 @@ pub fn us1962(geometric_altitude_m: f64) -> Option<AirState> {
         return None;
     }
     let h = geopotential_altitude(geometric_altitude_m);
-    // Highest layer whose base is at or below h; layer 0 also covers h < 0.
-    let mut k = LAYERS.len() - 1;
-    while k > 0 && h < LAYERS[k].h_base {
-        k -= 1;
-    }
-    let (temperature, pressure) = layer_t_p(&LAYERS[k], h);
+    let (temperature, pressure) = layer_t_p(layer_at(h), h);
     Some(AirState {
         temperature,
         pressure,
@@ -140,18 +145,25 @@ pub fn us1962(geometric_altitude_m: f64) -> Option<AirState> {
     })
 }
 
+/// The highest layer whose base is at or below geopotential altitude `h` (layer 0 also
+/// covers h < 0), searched from the ground up, where flights are.
+#[inline]
+fn layer_at(h: f64) -> &'static Layer {
+    let mut k = 0;
+    while k + 1 < LAYERS.len() && h >= LAYERS[k + 1].h_base {
+        k += 1;
+    }
+    &LAYERS[k]
+}
+
 /// dρ/dZ, kg/m⁴, at a geometric altitude inside the model's range, from the hydrostatic
 /// equation of the layer: dρ/dH = −ρ (g0/(R T) + L/T), and dH/dZ = (r0/(r0 + Z))².
 #[inline]
 pub fn density_gradient(geometric_altitude_m: f64, air: &AirState) -> f64 {
-    let h = geopotential_altitude(geometric_altitude_m);
-    let mut k = LAYERS.len() - 1;
-    while k > 0 && h < LAYERS[k].h_base {
-        k -= 1;
-    }
+    let lapse = layer_at(geopotential_altitude(geometric_altitude_m)).lapse;
     let t = air.temperature;
     let dh_dz = (R0_EARTH_STD / (R0_EARTH_STD + geometric_altitude_m)).powi(2);
-    -air.density * (G0 / (R_AIR * t) + LAYERS[k].lapse / t) * dh_dz
+    -air.density * (G0 / (R_AIR * t) + lapse / t) * dh_dz
 }
 
 /// Gravity at a geometric altitude, m/s²: g0·(Re/(Re + h))² with the report's Earth

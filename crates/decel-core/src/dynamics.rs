@@ -5,7 +5,7 @@
 //! from it, and the output rows of [`crate::simulate`] are read from the same snapshot, so
 //! what is reported is exactly what was integrated. Nothing here allocates.
 
-use crate::aero::{decelerator_loads, forebody_loads, DeceleratorLoads, ForebodyLoads};
+use crate::aero::{decelerator_loads, forebody_loads_with, DeceleratorLoads, ForebodyLoads};
 use crate::atmosphere::{density_gradient, gravity, us1962, AirState, MAX_ALTITUDE, MIN_ALTITUDE, RHO_SEA_LEVEL};
 use crate::error::RunError;
 use crate::frames::{quat_derivative, Mat3, Vec3};
@@ -182,13 +182,16 @@ pub fn pack_tether(d: &DeceleratorModel, restraint_force: f64, fore: &Body, pack
 }
 
 /// Evaluate the decelerators (handing each to `each`) and then the forebody, which
-/// carries the sum of their tether loads. Shared by [`evaluate`] and [`derivative`].
+/// carries the sum of their tether loads. Shared by [`evaluate`] (`full`) and
+/// [`derivative`], which has no use for what only the outputs read (the roll angle
+/// when no coefficient depends on it).
 #[inline]
 fn evaluate_with(
     model: &Model,
     disc: &Discrete,
     t: f64,
     y: &[f64],
+    full: bool,
     mut each: impl FnMut(usize, &DeceleratorEval),
 ) -> Result<ForebodyEval, RunError> {
     let fore = Body::read(y, state::FOREBODY);
@@ -210,7 +213,7 @@ fn evaluate_with(
         tether_moment_cg += (d.attach - cg).cross(&(fore.attitude * f));
         each(k, &e);
     }
-    forebody_eval(model, &disc.forebody, t, &fore, tether_force, tether_moment_cg)
+    forebody_eval(model, &disc.forebody, t, &fore, tether_force, tether_moment_cg, full)
 }
 
 /// Evaluate one state completely (for outputs).
@@ -223,7 +226,7 @@ pub fn evaluate(model: &Model, disc: &Discrete, t: f64, y: &[f64]) -> Result<Sna
 /// [`evaluate`] in place: only the model's decelerators are written (the rest of `out`
 /// is left as it was). On an error `out` is partly written.
 pub fn evaluate_into(model: &Model, disc: &Discrete, t: f64, y: &[f64], out: &mut Snapshot) -> Result<(), RunError> {
-    out.forebody = evaluate_with(model, disc, t, y, |k, e| out.decelerators[k] = *e)?;
+    out.forebody = evaluate_with(model, disc, t, y, true, |k, e| out.decelerators[k] = *e)?;
     out.t = t;
     out.count = model.decelerators.len();
     Ok(())
@@ -319,6 +322,7 @@ fn forebody_eval(
     fore: &Body,
     tether_force: Vec3,
     tether_moment_cg: Vec3,
+    full: bool,
 ) -> Result<ForebodyEval, RunError> {
     let fb = &model.forebody;
     let c = &fore.attitude;
@@ -326,7 +330,7 @@ fn forebody_eval(
     let air = air_at(model, z, t, "forebody")?;
     let (wind, _) = model.wind_at(z);
     let v_air = c * (fore.velocity - wind);
-    let loads = forebody_loads(
+    let loads = forebody_loads_with(
         &fb.aero,
         &v_air,
         &fore.rates,
@@ -334,6 +338,7 @@ fn forebody_eval(
         air.speed_of_sound,
         fb.reference_area,
         fb.reference_length,
+        full,
     );
     let w = fore.rates;
     let r_cg = mp.cg_offset;
@@ -397,9 +402,12 @@ fn decelerator_eval(
     let m_a = Vec3::new(added_mass.longitudinal, added_mass.lateral, added_mass.lateral);
     let m_a_rate = Vec3::new(added_mass.longitudinal_rate, added_mass.lateral_rate, added_mass.lateral_rate);
     let impulse = m_a.component_mul(&v_r);
-    let wind_accel = cp * (wind_gradient * dec.velocity.z);
-    let rhs = loads.force + f_tether + f_body - m_a_rate.component_mul(&v_r)
-        + m_a.component_mul(&(wind_accel + w.cross(&v_r)))
+    // The air's acceleration seen along the path (none without a wind profile).
+    let turning = match model.wind {
+        Some(_) => cp * (wind_gradient * dec.velocity.z) + w.cross(&v_r),
+        None => w.cross(&v_r),
+    };
+    let rhs = loads.force + f_tether + f_body - m_a_rate.component_mul(&v_r) + m_a.component_mul(&turning)
         - w.cross(&impulse);
     let a_body = rhs.component_div(&(Vec3::repeat(m_p) + m_a));
     let acceleration = cp.transpose() * a_body;
@@ -518,7 +526,7 @@ fn derivative_into(
     mut probe: Option<&mut Probe>,
 ) -> Result<(), RunError> {
     let mut clamped = 0;
-    let f = evaluate_with(model, disc, t, y, |k, e| {
+    let f = evaluate_with(model, disc, t, y, false, |k, e| {
         let o = state::decelerator(k);
         match &e.body {
             Some(body) => write_body_rate(dy, o, body, &e.acceleration, &e.angular_acceleration),

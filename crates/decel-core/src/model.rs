@@ -606,7 +606,9 @@ fn compile_forebody(fb: &case::Forebody, u: Units) -> Result<ForebodyModel, Issu
         roll,
         alpha_force: af,
         alpha_moment: am,
-    };
+        shortcuts: Default::default(),
+    }
+    .prepared();
     Ok(ForebodyModel {
         mass,
         inertia,

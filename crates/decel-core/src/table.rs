@@ -127,7 +127,16 @@ pub struct Loc {
 #[derive(Clone, Debug)]
 pub struct Grid {
     points: Vec<f64>,
+    /// Where [`Grid::locate`] starts its search: the range split into equal buckets no
+    /// wider than the narrowest interval (at most [`MAX_BUCKETS`]); `start[b]` is an
+    /// interval at or below every coordinate of bucket b, so a step or two forward finds
+    /// the interval (the binary search's answer, bit for bit, at a fraction of its cost).
+    start: Vec<u32>,
+    inv_width: f64,
 }
+
+/// At most this many buckets per grid (a few kB); a grid with a finer interval scans on.
+const MAX_BUCKETS: usize = 512;
 
 impl Grid {
     /// A grid from its points: non-empty, finite, strictly increasing.
@@ -143,7 +152,29 @@ impl Grid {
                 return Err(TableError::GridNotIncreasing { index, value: p, previous: points[index - 1] });
             }
         }
-        Ok(Grid { points })
+        let (start, inv_width) = Grid::buckets(&points);
+        Ok(Grid { points, start, inv_width })
+    }
+
+    /// The search's starting intervals: for each bucket the interval holding a point a
+    /// millionth of its width below its lower edge (far more than the rounding of
+    /// (x − p0)/width, some 1e-13 of a width), so it is at or below any x put in it.
+    fn buckets(p: &[f64]) -> (Vec<u32>, f64) {
+        let n = p.len();
+        if n < 3 {
+            return (vec![0], 0.0);
+        }
+        let range = p[n - 1] - p[0];
+        let narrowest = p.windows(2).map(|w| w[1] - w[0]).fold(f64::INFINITY, f64::min);
+        let count = ((range / narrowest).ceil() as usize).clamp(1, MAX_BUCKETS);
+        let width = range / count as f64;
+        let start = (0..count)
+            .map(|b| {
+                let edge = p[0] + (b as f64 - 1e-6) * width;
+                p.partition_point(|&v| v <= edge).saturating_sub(1).min(n - 2) as u32
+            })
+            .collect();
+        (start, 1.0 / width)
     }
 
     /// Number of points.
@@ -181,9 +212,25 @@ impl Grid {
         if x.is_nan() {
             return Loc { i: 0, frac: f64::NAN, clamped: false };
         }
-        // p[0] < x < p[n-1], so the count of points ≤ x is in 1..=n-1.
-        let i = p.partition_point(|&v| v <= x) - 1;
+        // p[0] < x < p[n-1]: the interval is the last i with p[i] ≤ x, at or after the
+        // bucket's start, and before n − 1 (p[n-1] > x ends the scan).
+        // (As u32: the bucket is below MAX_BUCKETS + 1, and a 32-bit conversion is cheaper.)
+        let b = ((x - p[0]) * self.inv_width) as u32 as usize;
+        let mut i = self.start[b.min(self.start.len() - 1)] as usize;
+        while p[i + 1] <= x {
+            i += 1;
+        }
         Loc { i, frac: (x - p[i]) / (p[i + 1] - p[i]), clamped: false }
+    }
+}
+
+/// From a node to the next along a dimension of `n` points whose nodes are `stride` apart
+/// in the values: 0 on a one-point grid (the upper node is the only one).
+fn step(n: usize, stride: usize) -> usize {
+    if n > 1 {
+        stride
+    } else {
+        0
     }
 }
 
@@ -281,6 +328,8 @@ pub struct Table2 {
     g0: Grid,
     g1: Grid,
     values: Vec<f64>,
+    /// From a node to the next along each dimension in `values` (0 on a one-point grid).
+    steps: [usize; 2],
 }
 
 impl Table2 {
@@ -289,7 +338,8 @@ impl Table2 {
         let dims = [g0.len(), g1.len()];
         check_len(&values, &dims)?;
         check_finite(&values, &dims)?;
-        Ok(Table2 { g0, g1, values })
+        let steps = [step(dims[0], dims[1]), step(dims[1], 1)];
+        Ok(Table2 { g0, g1, values, steps })
     }
 
     /// A table from nested rows, `values[i0][i1]`.
@@ -327,13 +377,11 @@ impl Table2 {
     /// Value at precomputed locations on [`Table2::g0`], [`Table2::g1`].
     #[inline]
     pub fn eval_loc(&self, l0: Loc, l1: Loc) -> f64 {
-        let n1 = self.g1.len();
-        let (a0, b0) = (l0.i, upper(l0.i, self.g0.len()));
-        let (a1, b1) = (l1.i, upper(l1.i, n1));
+        let [s0, s1] = self.steps;
         let v = &self.values;
-        let at = |i0: usize, i1: usize| v[i0 * n1 + i1];
-        let lo = lerp(at(a0, a1), at(a0, b1), l1.frac);
-        let hi = lerp(at(b0, a1), at(b0, b1), l1.frac);
+        let base = l0.i * self.g1.len() + l1.i;
+        let lo = lerp(v[base], v[base + s1], l1.frac);
+        let hi = lerp(v[base + s0], v[base + s0 + s1], l1.frac);
         lerp(lo, hi, l0.frac)
     }
 
@@ -350,6 +398,26 @@ impl Table2 {
     }
 }
 
+/// Where a lookup falls in a two-dimensional kernel: the lower corner's offset in its
+/// reduced values, its rows' length and the fractions along the kept dimensions.
+#[derive(Clone, Copy, Debug)]
+pub struct Corners {
+    lo: usize,
+    n: usize,
+    fa: f64,
+    fb: f64,
+    /// For the debug check that a table shares the layout.
+    layout: ([usize; 2], usize),
+}
+
+impl Corners {
+    #[inline(always)]
+    fn of(a: Loc, b: Loc, kernel: Kernel) -> Corners {
+        let Kernel::Two { dims, n } = kernel else { unreachable!("a two-dimensional kernel") };
+        Corners { lo: a.i * n + b.i, n, fa: a.frac, fb: b.frac, layout: (dims, n) }
+    }
+}
+
 /// A table of three variables, values row-major `[i0][i1][i2]`.
 #[derive(Clone, Debug)]
 pub struct Table3 {
@@ -357,8 +425,12 @@ pub struct Table3 {
     g1: Grid,
     g2: Grid,
     values: Vec<f64>,
+    /// From a node to the next along each dimension in `values` (0 on a one-point grid).
+    steps: [usize; 3],
     /// The interpolation actually done: the dimensions the values depend on.
     kernel: Kernel,
+    /// The values over the kept dimensions of a reduced kernel (empty for `Full`).
+    reduced: Vec<f64>,
 }
 
 /// A table's values over only the dimensions they depend on. A dimension is *degenerate*
@@ -368,12 +440,16 @@ pub struct Table3 {
 /// others in the same order. The results are those of the full interpolation to at most
 /// an ulp or two; a clamp is still flagged by the caller's [`Loc`], and a NaN coordinate on
 /// a dropped dimension still gives NaN.
-#[derive(Clone, Debug)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 enum Kernel {
     /// Every dimension counts: the full trilinear lookup.
     Full,
-    /// Values over the kept dimensions `dims` (in order), of lengths `lens`, row-major.
-    Reduced { dims: [usize; 2], lens: [usize; 2], kept: usize, values: Vec<f64> },
+    /// No dimension counts: one value.
+    Zero(f64),
+    /// Along dimension `dim` only.
+    One { dim: usize },
+    /// Over dimensions `dims` (in order), the second of `n` points, row-major.
+    Two { dims: [usize; 2], n: usize },
 }
 
 /// Whether dimension `k` of row-major values of dimensions `dims` is degenerate.
@@ -386,10 +462,11 @@ fn degenerate(values: &[f64], dims: [usize; 3], k: usize) -> bool {
 }
 
 impl Kernel {
-    fn of(values: &[f64], dims: [usize; 3]) -> Kernel {
+    /// The kernel of row-major values of dimensions `dims`, with its reduced values.
+    fn of(values: &[f64], dims: [usize; 3]) -> (Kernel, Vec<f64>) {
         let keep: Vec<usize> = (0..3).filter(|&k| dims[k] > 1 && !degenerate(values, dims, k)).collect();
         if keep.len() == 3 {
-            return Kernel::Full;
+            return (Kernel::Full, Vec::new());
         }
         let strides = [dims[1] * dims[2], dims[2], 1];
         let kept = keep.len();
@@ -407,7 +484,12 @@ impl Kernel {
                 reduced.push(values[at(0, i) + at(1, j)]);
             }
         }
-        Kernel::Reduced { dims: d, lens, kept, values: reduced }
+        let kernel = match kept {
+            0 => Kernel::Zero(reduced[0]),
+            1 => Kernel::One { dim: d[0] },
+            _ => Kernel::Two { dims: d, n: lens[1] },
+        };
+        (kernel, reduced)
     }
 }
 
@@ -417,8 +499,9 @@ impl Table3 {
         let dims = [g0.len(), g1.len(), g2.len()];
         check_len(&values, &dims)?;
         check_finite(&values, &dims)?;
-        let kernel = Kernel::of(&values, dims);
-        Ok(Table3 { g0, g1, g2, values, kernel })
+        let (kernel, reduced) = Kernel::of(&values, dims);
+        let steps = [step(dims[0], dims[1] * dims[2]), step(dims[1], dims[2]), step(dims[2], 1)];
+        Ok(Table3 { g0, g1, g2, values, steps, kernel, reduced })
     }
 
     /// A table from nested vectors, `values[i0][i1][i2]`. A wrong length is reported at
@@ -472,47 +555,73 @@ impl Table3 {
     /// Value at precomputed locations on [`Table3::g0`], [`Table3::g1`], [`Table3::g2`].
     #[inline(always)]
     pub fn eval_loc(&self, l0: Loc, l1: Loc, l2: Loc) -> f64 {
-        let Kernel::Reduced { dims, lens, kept, values } = &self.kernel else {
-            return self.eval_loc_full(l0, l1, l2);
+        let pick = |d: usize| match d {
+            0 => l0,
+            1 => l1,
+            _ => l2,
         };
-        // A dropped dimension's NaN coordinate still poisons the value (a one-point
-        // grid's never does: its fraction is 0); fractions are in [0, 1] otherwise.
+        let values = &self.reduced;
+        match self.kernel {
+            Kernel::Full => self.eval_loc_full(l0, l1, l2),
+            // A dropped dimension's NaN coordinate still poisons the value (a one-point
+            // grid's never does: its fraction is 0); fractions are in [0, 1] otherwise.
+            _ if (l0.frac + l1.frac + l2.frac).is_nan() => f64::NAN,
+            Kernel::Zero(v) => v,
+            Kernel::One { dim } => {
+                let a = pick(dim);
+                lerp(values[a.i], values[a.i + 1], a.frac)
+            }
+            Kernel::Two { dims, .. } => self.eval_corners(&Corners::of(pick(dims[0]), pick(dims[1]), self.kernel)),
+        }
+    }
+
+    /// The corners of a lookup at these locations when the kernel is two-dimensional and
+    /// no dropped coordinate is NaN (else None): what [`Table3::eval_corners`] needs, the
+    /// same for every table of the same [`Table3::layout`].
+    #[inline(always)]
+    pub fn corners(&self, l0: Loc, l1: Loc, l2: Loc) -> Option<Corners> {
+        let Kernel::Two { dims, .. } = self.kernel else { return None };
         if (l0.frac + l1.frac + l2.frac).is_nan() {
-            return f64::NAN;
+            return None;
         }
         let pick = |d: usize| match d {
             0 => l0,
             1 => l1,
             _ => l2,
         };
-        let (la, lb) = (pick(dims[0]), pick(dims[1]));
-        match kept {
-            0 => values[0],
-            1 => lerp(values[la.i], values[la.i + 1], la.frac),
-            _ => {
-                let n = lens[1];
-                let (lo, hi) = (la.i * n + lb.i, (la.i + 1) * n + lb.i);
-                let row = |o: usize| lerp(values[o], values[o + 1], lb.frac);
-                lerp(row(lo), row(hi), la.frac)
-            }
+        Some(Corners::of(pick(dims[0]), pick(dims[1]), self.kernel))
+    }
+
+    /// The value at corners found by [`Table3::corners`] on a table of this one's layout:
+    /// [`Table3::eval_loc`] bit for bit, with the index work done once for all.
+    #[inline(always)]
+    pub fn eval_corners(&self, c: &Corners) -> f64 {
+        debug_assert_eq!(self.layout(), Some(c.layout));
+        let v = &self.reduced[c.lo..c.lo + c.n + 2];
+        lerp(lerp(v[0], v[1], c.fb), lerp(v[c.n], v[c.n + 1], c.fb), c.fa)
+    }
+
+    /// The kept dimensions and row length of a two-dimensional kernel (None otherwise):
+    /// tables of one layout share [`Corners`].
+    pub fn layout(&self) -> Option<([usize; 2], usize)> {
+        match self.kernel {
+            Kernel::Two { dims, n } => Some((dims, n)),
+            _ => None,
         }
     }
 
     /// [`Table3::eval_loc`] over every dimension, degenerate or not.
     #[inline]
     fn eval_loc_full(&self, l0: Loc, l1: Loc, l2: Loc) -> f64 {
-        let (n1, n2) = (self.g1.len(), self.g2.len());
-        let (a0, b0) = (l0.i, upper(l0.i, self.g0.len()));
-        let (a1, b1) = (l1.i, upper(l1.i, n1));
-        let (a2, b2) = (l2.i, upper(l2.i, n2));
+        let [s0, s1, s2] = self.steps;
         let v = &self.values;
-        let at = |i0: usize, i1: usize, i2: usize| v[(i0 * n1 + i1) * n2 + i2];
-        let plane = |i0: usize| {
-            let lo = lerp(at(i0, a1, a2), at(i0, a1, b2), l2.frac);
-            let hi = lerp(at(i0, b1, a2), at(i0, b1, b2), l2.frac);
+        let base = (l0.i * self.g1.len() + l1.i) * self.g2.len() + l2.i;
+        let plane = |o: usize| {
+            let lo = lerp(v[o], v[o + s2], l2.frac);
+            let hi = lerp(v[o + s1], v[o + s1 + s2], l2.frac);
             lerp(lo, hi, l1.frac)
         };
-        lerp(plane(a0), plane(b0), l0.frac)
+        lerp(plane(base), plane(base + s0), l0.frac)
     }
 
     /// Value at `(x0, x1, x2)` and whether any coordinate was clamped.
@@ -522,11 +631,22 @@ impl Table3 {
         (self.eval_loc(l0, l1, l2), l0.clamped || l1.clamped || l2.clamped)
     }
 
+    /// Whether the values depend on dimension `k` (0, 1 or 2): it has two points or more
+    /// and is not degenerate.
+    pub fn depends_on(&self, k: usize) -> bool {
+        match self.kernel {
+            Kernel::Full => true,
+            Kernel::Zero(_) => false,
+            Kernel::One { dim } => dim == k,
+            Kernel::Two { dims, .. } => dims.contains(&k),
+        }
+    }
+
     /// Multiplies every value by `factor` (Monte Carlo dispersions).
     pub fn scale(&mut self, factor: f64) {
         self.values.iter_mut().for_each(|v| *v *= factor);
         let dims = [self.g0.len(), self.g1.len(), self.g2.len()];
-        self.kernel = Kernel::of(&self.values, dims);
+        (self.kernel, self.reduced) = Kernel::of(&self.values, dims);
     }
 }
 
@@ -562,6 +682,30 @@ mod tests {
         assert_eq!(e.to_string(), "grid points must increase strictly: point [2] = 1 follows 1");
         assert_eq!(grid(&[1.0, 2.0]).len(), 2);
         assert_eq!(grid(&[1.0, 2.0]).points(), &[1.0, 2.0]);
+    }
+
+    #[test]
+    fn bucketed_locate_is_the_binary_search() {
+        // Irregular grids; one with an interval 1e-9 of its range (buckets capped at
+        // MAX_BUCKETS, so a search scans on); points on, between and just beside the nodes.
+        let grids = [
+            vec![0.0, 5.0, 10.0, 20.0, 30.0, 45.0, 60.0, 75.0, 90.0, 105.0, 120.0, 135.0, 150.0, 165.0, 175.0, 180.0],
+            vec![0.0, 0.4, 0.6, 0.8, 0.9, 1.0, 1.2, 2.0],
+            vec![-3.0, -1e-9, 0.0, 1e-9, 2.0, 2.5, 1e3],
+            vec![1.0, 1.5, 1.5000000000000002, 7.0],
+        ];
+        for p in grids {
+            let g = grid(&p);
+            let (lo, hi) = (p[0], p[p.len() - 1]);
+            let nodes = p.iter().flat_map(|&v| [v, f64::from_bits(v.to_bits() + 1), v.next_down()]);
+            let spread = (0..=20_000).map(|k| lo + (hi - lo) * k as f64 / 20_000.0);
+            for x in nodes.chain(spread).filter(|&x| x > lo && x < hi) {
+                let i = p.partition_point(|&v| v <= x) - 1;
+                let l = g.locate(x);
+                assert_eq!(l.i, i, "grid {p:?} at {x}");
+                assert_eq!(l.frac.to_bits(), ((x - p[i]) / (p[i + 1] - p[i])).to_bits());
+            }
+        }
     }
 
     #[test]
@@ -686,9 +830,11 @@ mod tests {
     impl Table3 {
         /// The dimensions the lookup interpolates over.
         fn kept(&self) -> Vec<usize> {
-            match &self.kernel {
+            match self.kernel {
                 Kernel::Full => vec![0, 1, 2],
-                Kernel::Reduced { dims, kept, .. } => dims[..*kept].to_vec(),
+                Kernel::Zero(_) => vec![],
+                Kernel::One { dim } => vec![dim],
+                Kernel::Two { dims, .. } => dims.to_vec(),
             }
         }
     }
