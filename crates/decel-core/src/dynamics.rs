@@ -315,6 +315,7 @@ fn pack_eval(
 }
 
 /// Newton–Euler about the forebody's centre of mass, then the acceleration of O.
+#[inline(always)]
 fn forebody_eval(
     model: &Model,
     mp: &MassProperties,
@@ -357,6 +358,7 @@ fn forebody_eval(
 /// (m_p 1 + M_a) a = F − Ṁ_a v_r + M_a (C ẇ + ω × v_r) − ω × (M_a v_r), in P;
 /// (J + J_a) ω̇ = M − (J̇ + J̇_a) ω − ω × ((J + J_a) ω) − v_r × (M_a v_r).
 #[allow(clippy::too_many_arguments)]
+#[inline(always)]
 fn decelerator_eval(
     model: &Model,
     d: &DeceleratorModel,
