@@ -71,10 +71,21 @@ pub struct Shortcuts {
 /// `shared` (the layouts known equal) and the kernel allows it, else table by table.
 #[inline(always)]
 fn eval_all<const K: usize>(tables: [&Table3; K], shared: bool, l0: Loc, l1: Loc, l2: Loc) -> [f64; K] {
+    // Loops, not `array::map`, which is not inlined away.
+    let mut out = [0.0; K];
     match tables[0].corners(l0, l1, l2) {
-        Some(c) if shared => tables.map(|t| t.eval_corners(&c)),
-        _ => tables.map(|t| t.eval_loc(l0, l1, l2)),
+        Some(c) if shared => {
+            for (v, t) in out.iter_mut().zip(tables) {
+                *v = t.eval_corners(&c);
+            }
+        }
+        _ => {
+            for (v, t) in out.iter_mut().zip(tables) {
+                *v = t.eval_loc(l0, l1, l2);
+            }
+        }
     }
+    out
 }
 
 /// Whether tables have one two-dimensional layout.
