@@ -328,6 +328,7 @@ pub fn decelerator_loads(aero: &DeceleratorAero, v: &Vec3, rho: f64, a: f64, sp:
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::f64::consts::PI;
 
     fn flat(v: f64) -> Table3 {
         Table3::from_nested(
@@ -401,6 +402,78 @@ mod tests {
         let c_neg = aero.coefficients(0.5, 0.3, -0.7);
         assert_eq!((c_pos.cy, c_pos.cl, c_pos.cn_yaw), (-c_neg.cy, -c_neg.cl, -c_neg.cn_yaw));
         assert_eq!((c_pos.ca, c_pos.cn, c_pos.cm), (c_neg.ca, c_neg.cn, c_neg.cm));
+    }
+
+    /// A table over `g` whose values depend on the dimensions marked in `on` only.
+    fn table_on(g: [&Grid; 3], on: [bool; 3], seed: f64) -> Table3 {
+        let v = |d: usize, i: usize| if on[d] { (seed * (d + 1) as f64 + i as f64).sin() } else { 0.0 };
+        let nested = (0..g[0].len())
+            .map(|i| {
+                (0..g[1].len())
+                    .map(|j| (0..g[2].len()).map(|k| v(0, i) + v(1, j) * v(2, k) + v(2, k)).collect())
+                    .collect()
+            })
+            .collect();
+        Table3::from_nested(g[0].clone(), g[1].clone(), g[2].clone(), nested).unwrap()
+    }
+
+    /// The sample's kind of tables: an axisymmetric body, two equal roll points, one α grid
+    /// for forces and moments, damping tables over their own grids (Clp constant).
+    fn sample_like(roll_on: bool) -> ForebodyAero {
+        let grid = |p: &[f64]| Grid::new(p.to_vec()).unwrap();
+        let (mach, roll, alpha) =
+            (grid(&[0.0, 0.4, 0.8, 1.2, 2.0]), grid(&[0.0, PI]), grid(&[0.0, 0.2, 0.8, 1.6, 2.4, PI]));
+        let (dm, da) = (grid(&[0.0, 0.6, 1.0, 2.0]), grid(&[0.0, 0.5, 1.0, 1.5, 2.0, 2.6, 3.0, PI]));
+        let g = [&mach, &roll, &alpha];
+        let on = [true, roll_on, true];
+        let dg = [&dm, &roll, &da];
+        let damping = Box::new([table_on(dg, [false; 3], 0.0), table_on(dg, on, 0.7), table_on(dg, on, 1.3)]);
+        ForebodyAero {
+            ca: table_on(g, on, 0.3),
+            cn: table_on(g, on, 0.5),
+            cm: table_on(g, on, 0.9),
+            lateral: None,
+            damping: Damping::Tables {
+                mach: dm.clone(),
+                roll: roll.clone(),
+                alpha: da.clone(),
+                mirror: true,
+                tables: damping,
+            },
+            mirror: true,
+            alpha_force: alpha.clone(),
+            alpha_moment: alpha,
+            mach,
+            roll,
+            shortcuts: Shortcuts::default(),
+        }
+        .prepared()
+    }
+
+    #[test]
+    fn shortcuts_give_the_full_lookup_bit_for_bit() {
+        let aero = sample_like(false);
+        let all = Shortcuts { shared_alpha: true, roll_free: true, static_corners: true, damping_corners: true };
+        assert_eq!(aero.shortcuts, all, "the sample's kind of tables takes every shortcut");
+        let mut full = aero.clone();
+        full.shortcuts = Shortcuts::default();
+        // Mach and α inside, on the nodes and beyond both ends (clamped); roll all round.
+        let machs = (0..=24).map(|i| -0.1 + 0.1 * i as f64);
+        for (i, m) in machs.enumerate() {
+            for j in 0..=40 {
+                let alpha = -0.05 + (PI + 0.1) * j as f64 / 40.0;
+                let roll = -PI + 2.0 * PI * ((i * 41 + j) % 17) as f64 / 16.0;
+                assert_eq!(aero.coefficients(m, alpha, roll), full.coefficients(m, alpha, roll), "{m} {alpha} {roll}");
+            }
+        }
+        let nan = aero.coefficients(0.5, f64::NAN, 0.0);
+        assert!(nan.ca.is_nan() && nan.cm.is_nan() && nan.cmq.is_nan());
+        // Where the roll matters no roll shortcut is taken (the α and corner ones still are).
+        let rolled = sample_like(true);
+        assert!(!rolled.shortcuts.roll_free && rolled.shortcuts.shared_alpha);
+        let mut lateral = aero.clone();
+        lateral.lateral = Some(Box::new([aero.ca.clone(), aero.cn.clone(), aero.cm.clone()]));
+        assert!(!lateral.prepared().shortcuts.roll_free);
     }
 
     #[test]
