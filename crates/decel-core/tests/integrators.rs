@@ -6,6 +6,7 @@ mod common;
 
 use common::*;
 use decel_core::case::IntegratorKind;
+use decel_core::integrate::{Integrator, Method, OdeSystem};
 use decel_core::model::Model;
 use decel_core::simulate::{simulate_with, Options, RunResult};
 use serde_json::json;
@@ -44,20 +45,22 @@ fn difference(r: &RunResult, reference: &RunResult) -> f64 {
 ///
 /// | case | adaptive | auto | implicit | dop853 |
 /// | --- | --- | --- | --- | --- |
-/// | torque-free 20 s | 9.6e-9 / 5.7e-10 | same | 4.2e-7 / 1.4e-8 | 8.0e-8 / 7.1e-10 |
-/// | snatch cycles | 8.8e-5 / 8.2e-7 | same | 3.4e-5 / 4.3e-6 | 1.1e-5 / 3.8e-7 |
-/// | snatch cycles, gravity | 8.2e-5 / 7.1e-7 | same | 3.5e-5 / 3.8e-6 | 2.8e-5 / 2.2e-7 |
-/// | two-mass snatch | 3.6e-8 / 5.2e-10 | same | 2.7e-7 / 1.3e-8 | 8.0e-8 / 6.4e-10 |
-/// | terminal descent | 8.6e-9 / 1.0e-10 | same | 2.9e-8 / 1.1e-9 | 2.8e-6 / 2.8e-9 |
+/// | torque-free 20 s | 9.6e-9 / 5.7e-10 | same | 4.2e-7 / 1.4e-8 | 7.4e-8 / 7.6e-10 |
+/// | snatch cycles | 8.8e-5 / 8.2e-7 | same | 3.4e-5 / 4.3e-6 | 2.3e-5 / 2.7e-7 |
+/// | snatch cycles, gravity | 8.2e-5 / 7.1e-7 | same | 3.5e-5 / 3.8e-6 | 1.2e-6 / 3.1e-7 |
+/// | two-mass snatch | 3.6e-8 / 5.2e-10 | same | 2.7e-7 / 1.3e-8 | 5.0e-8 / 8.6e-10 |
+/// | terminal descent | 8.6e-9 / 1.0e-10 | same | 2.9e-8 / 1.1e-9 | 5.2e-8 / 1.5e-9 |
 ///
 /// `auto` stays on Dormand–Prince here (the steps are held by accuracy), so it is the
 /// adaptive solution. Radau IIA
 /// works to RADAU5's transformed tolerance rtol' = 0.1·rtol^(2/3) (its estimate is of
 /// order 3): its error stays within 10·max(rtol', adaptive's error). DOP853 is the more
-/// accurate on the snatch cycles and within 1.4 times adaptive's error at 1e-10 on the
-/// others, except the terminal descent (its error estimate misjudges the oscillating
-/// load there, docs/model.md 10). Before the restart bound and the first-step growth of
-/// docs/model.md 10 its figures were 6.5e-8 / 8.3e-10, 5.4e-6 / 4.1e-7, 5.4e-6 / 2.5e-7,
+/// accurate on the snatch cycles and within 1.7 times adaptive's error at 1e-10 on the
+/// others, except the terminal descent (15 times; its error estimate misjudges the
+/// oscillating load there, docs/model.md 10). With Hairer's controller (before this
+/// session's step-size changes, docs/model.md 10) its figures were 8.0e-8 / 7.1e-10,
+/// 1.1e-5 / 3.8e-7, 2.8e-5 / 2.2e-7, 8.0e-8 / 6.4e-10, 2.8e-6 / 2.8e-9; before the restart
+/// bound and the first-step growth 6.5e-8 / 8.3e-10, 5.4e-6 / 4.1e-7, 5.4e-6 / 2.5e-7,
 /// 2.5e-8 / 1.3e-10, 1.7e-6 / 5.7e-9.
 #[test]
 fn implicit_and_auto_reproduce_the_adaptive_solution_of_every_verification_case() {
@@ -86,15 +89,20 @@ fn implicit_and_auto_reproduce_the_adaptive_solution_of_every_verification_case(
 }
 
 /// DOP853 against Dormand–Prince at rtol 1e-10, derivative evaluations (deterministic):
-/// measured torque-free 254 / 770 (3.03 times fewer), snatch cycles 2355 / 4802 (2.04),
-/// with gravity 2400 / 4802 (2.00), two-mass snatch 186 / 310 (1.67), terminal descent
-/// 1286 / 1724 (1.34; 19 rejected steps). Before this session's changes (lazy dense output, the restart
-/// bound for a new law, the first-step growth): 272, 3086, 3086, 205, 1436, with 70
-/// rejected steps on the snatch cycles (now 34). The issue asks for 3 times; what limits
-/// each case is in docs/model.md 10 (the snatch phases' estimate fluctuates and rejects a
-/// quarter of the taut steps, the two-mass snatch has two events and a row in every step,
-/// the terminal descent sits at DOP853's stability boundary of the damped tether). The
-/// bounds asserted are what holds with a margin.
+/// measured torque-free 254 / 770 (3.03 times fewer), snatch cycles 2058 / 4802 (2.33; 13
+/// rejected steps), with gravity 2088 / 4802 (2.30; 13), two-mass snatch 177 / 310 (1.75),
+/// terminal descent 1274 / 1724 (1.35; 15). With Hairer's controller (before the changes of
+/// docs/model.md 10: rejections cut by up to 10, growth on the larger of the last two
+/// estimates, the uncapped ramp-up): 254, 2355 (34 rejected), 2400, 186, 1286 (19). The
+/// counts move by a few per cent with the rounding of a single step (the terminal descent
+/// 1190–1286 between two codings of the same controller): over rtol 0.7–1.4e-10 the sums
+/// are torque-free 2.98, snatch cycles 2.29 (2.02 before), terminal descent 1.37 (1.37).
+/// The issue asks for 3 times; what limits each case (docs/model.md 10): an oscillation at
+/// rtol 1e-10 gives at most 4.3 times (3.5 with the dense output read in every step, as the
+/// two-mass snatch's rows do; `dop853.rs`
+/// `on_the_oscillator_at_rtol_1e_10_dop853_takes_4_times_fewer_evaluations`), the snatch
+/// phases are a few steps each between restarts, and the terminal descent is held by
+/// stability (the test below). The bounds asserted are what holds with a margin.
 #[test]
 fn dop853_needs_fewer_evaluations_than_adaptive_at_tight_tolerances() {
     for (name, model) in cases() {
@@ -107,17 +115,105 @@ fn dop853_needs_fewer_evaluations_than_adaptive_at_tight_tolerances() {
         );
         let fewer = match name {
             "torque-free" => 2.9,
-            "snatch cycles" | "snatch cycles with gravity" => 1.9,
-            "two-mass snatch" => 1.6,
-            _ => 1.3,
+            "snatch cycles" | "snatch cycles with gravity" => 2.15,
+            "two-mass snatch" => 1.65,
+            _ => 1.25,
         };
         assert!(a as f64 >= fewer * d as f64, "{name}: dop853 {d}, adaptive {a}");
         if name.starts_with("snatch") {
-            // Was 70 before the restart bound: each line stretch cut the slack phase's
-            // step by 3 up to six times.
-            assert!(rejected <= 40, "{name}: {rejected} rejected steps");
+            // 70 before the restart bound (each line stretch cut the slack phase's step by
+            // 3 up to six times), 34 with Hairer's controller, 13 now.
+            assert!(rejected <= 20, "{name}: {rejected} rejected steps");
         }
     }
+}
+
+/// |R(z)| of a method: one fixed step of h = 1 on y' = z·y (z complex, as a real pair).
+fn amplification(dop853: bool, z: (f64, f64)) -> f64 {
+    struct Linear(f64, f64);
+    impl OdeSystem for Linear {
+        type Error = std::convert::Infallible;
+        fn rhs(&self, _t: f64, y: &[f64], d: &mut [f64]) -> Result<(), Self::Error> {
+            d[0] = self.0 * y[0] - self.1 * y[1];
+            d[1] = self.1 * y[0] + self.0 * y[1];
+            Ok(())
+        }
+    }
+    let (rtol, h_max, h_init) = (1e30, 1.0, 1.0);
+    let method =
+        if dop853 { Method::Dop853 { rtol, h_max, h_init } } else { Method::DormandPrince54 { rtol, h_max, h_init } };
+    let mut it = Integrator::new(method, vec![1e30; 2]);
+    let sys = Linear(z.0, z.1);
+    it.init(&sys, 0.0, &[1.0, 0.0]).expect("a linear system");
+    it.step(&sys, 1.0).expect("a fixed step");
+    it.y()[0].hypot(it.y()[1])
+}
+
+/// The radius of a method's stability region along the direction `dir` (a unit complex
+/// number): the first r with |R(r·dir)| > 1, to 1e-9.
+fn stability_radius(dop853: bool, dir: (f64, f64)) -> f64 {
+    let stable = |r: f64| amplification(dop853, (r * dir.0, r * dir.1)) <= 1.0;
+    let mut b = 0.05;
+    while stable(b) {
+        b += 0.05;
+    }
+    let mut a = b - 0.05;
+    while b - a > 1e-9 {
+        let m = 0.5 * (a + b);
+        if stable(m) {
+            a = m;
+        } else {
+            b = m;
+        }
+    }
+    a
+}
+
+/// The terminal descent's evaluations are set by stability, not by DOP853's controller.
+/// Its fastest mode is the damped tether, λ = −11.83 ± 20.19i (`stability::analyse`, the
+/// same at 3000 and 2600 m). Along that ray the stability regions reach |hλ| = 6.76
+/// (DOP853) and 3.40 (Dormand–Prince), from the methods' own steps. Over 4–10 s, after the
+/// tether's ringing has decayed (e^(−11.8·4)), measured: DOP853 30 steps, mean h|λ| 4.68
+/// (0.69 of its radius: its controller swings about the boundary, rejecting), Dormand–
+/// Prince 41 steps, 3.42 (1.01, held there by its PI controller): both are held by
+/// stability, and DOP853's region is twice as large for twice the evaluations a step, so
+/// there it costs 492 evaluations against 282 (249 even at its radius). Over 0–4 s, where
+/// accuracy holds the steps, it costs 782 against 1442 (1.84 times fewer). So no
+/// controller can bring the case's ratio above (1442 + 282)/(782 + 249) = 1.67. Bounds:
+/// each method's mean step between 0.6 and 1.05 of its radius; DOP853's radius at most
+/// 2.05 times Dormand–Prince's, and its evaluations over 4–10 s not below 0.9 times
+/// Dormand–Prince's.
+#[test]
+fn the_terminal_descent_is_held_at_the_stability_boundary_of_both_methods() {
+    let model = cases().into_iter().find(|(n, _)| *n == "terminal descent").expect("the case").1;
+    let a = decel_core::stability::analyse(&model, 2700.0, false).expect("the descent trims");
+    let lambda = a.modes.iter().map(|m| m.eigenvalue).max_by(|x, y| x.norm().total_cmp(&y.norm())).expect("modes");
+    let dir = (lambda.re / lambda.norm(), lambda.im.abs() / lambda.norm());
+    let (r8, r5) = (stability_radius(true, dir), stability_radius(false, dir));
+    eprintln!("lambda {lambda}: stability radius DOP853 {r8:.4}, Dormand-Prince {r5:.4}");
+    assert!(lambda.re < 0.0 && (20.0..30.0).contains(&lambda.norm()), "{lambda}");
+    assert!(r8 <= 2.05 * r5, "radii {r8} {r5}");
+    let run = |kind, t_end: f64| {
+        let mut m = model.clone();
+        m.run.t_end = t_end;
+        let s = with(&m, kind, 1e-10).summary;
+        (s.steps, s.rhs_evaluations)
+    };
+    let mut late = Vec::new();
+    for (kind, radius) in [(IntegratorKind::Dop853, r8), (IntegratorKind::Adaptive, r5)] {
+        let ((s4, e4), (s10, e10)) = (run(kind, 4.0), run(kind, 10.0));
+        let h = 6.0 / (s10 - s4) as f64;
+        let share = h * lambda.norm() / radius;
+        eprintln!(
+            "{kind:?}: 0-4 s {e4} evaluations; 4-10 s {} steps, {} evaluations, mean h {h:.4} s, h|lambda| {:.3} ({share:.2} of the radius)",
+            s10 - s4,
+            e10 - e4,
+            h * lambda.norm()
+        );
+        assert!((0.6..=1.05).contains(&share), "{kind:?}: mean step {share} of the stability radius");
+        late.push((e10 - e4) as f64);
+    }
+    assert!(late[0] >= 0.9 * late[1], "DOP853 {} evaluations over 4-10 s, Dormand-Prince {}", late[0], late[1]);
 }
 
 /// The two-mass snatch (a slack start, a linear undamped tether, v_rel = 10 m/s at line

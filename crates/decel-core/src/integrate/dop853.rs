@@ -2,10 +2,13 @@
 //! of orders 5 and 3 (Dormand & Prince 1980; Hairer, Nørsett & Wanner, Solving ODEs I,
 //! II.10), FSAL, and its 7th-order continuous extension from three extra stages.
 //!
-//! Step control as in Hairer's code: error norm `h·E5/√(n(E5 + 0.01·E3))` from the two
-//! estimates (E5, E3 the squared scaled sums), controller `h_new = h·clamp(0.9·err^(−1/8),
-//! 1/3, 6)` with no step increase right after a rejection, and the initial step of
-//! [`Core::initial_step`] for order 8.
+//! Step control: Hairer's error norm `h·E5/√(n(E5 + 0.01·E3))` from the two estimates (E5,
+//! E3 the squared scaled sums), and his controller `h_new = h·clamp(0.9·err^(−1/8), 1/3, 6)`
+//! with no step increase right after a rejection and the initial step of
+//! [`Core::initial_step`] for order 8, with three changes (docs/model.md 10): a rejected
+//! step may shrink by 10 (not 3), a step grows only as far as the larger of its own and
+//! the previous step's estimate allows, and the ramp-up after init or a restart is not
+//! capped at 6 while the estimate asks for more.
 
 // The published coefficients keep all their digits (the compiler rounds them).
 #![allow(clippy::excessive_precision)]
@@ -186,12 +189,18 @@ const D: [[f64; 12]; 4] = [
     ],
 ];
 
-// Step-size control as in Hairer's DOP853 (β = 0: no PI memory).
+// Step-size control as in Hairer's DOP853 (β = 0: no PI memory), with the changes of the
+// module documentation.
 const SAFETY: f64 = 0.9;
-/// Largest decrease (h_new ≥ h/3) and increase (h_new ≤ 6h) of one step.
+/// Largest decrease of an accepted step and of a trial that left the model's domain
+/// (h_new ≥ h/3: there is no estimate to go by), and largest increase (h_new ≤ 6h).
 const FAC_MIN: f64 = 1.0 / 3.0;
 const FAC_MAX: f64 = 6.0;
-/// Largest increase of the first step after init or a restart, whose size was a guess
+/// Largest decrease after an error-test failure (CVODE's η_min = 0.1): a trial whose
+/// estimate is 10⁴–10⁸ (a slack phase's step on a taut tether) predicts the step that
+/// passes, where Hairer's 1/3 takes three rejections to get there.
+const FAC_MIN_REJECTED: f64 = 0.1;
+/// Largest increase while ramping up after init or a restart, whose step was a guess
 /// (CVODE's first-step bound, 10⁴).
 const FAC_MAX_FIRST: f64 = 1e4;
 const EXPO: f64 = 1.0 / 8.0;
@@ -217,8 +226,11 @@ pub(super) struct Dop853 {
     dense_ready: bool,
     /// The length of the last accepted step as the stages used it (t − t_prev is rounded).
     h_step: f64,
-    /// The next step is the first since init or a restart: its growth is not capped at 6.
+    /// Ramping up since init or a restart: growth is not capped at 6 until an estimate
+    /// asks for less.
     first: bool,
+    /// The error estimate of the last accepted step (0 after init or a restart: none).
+    err_prev: f64,
 }
 
 /// `out = y + h·Σ aⱼ·kⱼ` over the given terms.
@@ -248,6 +260,7 @@ impl Dop853 {
             dense_ready: true,
             h_step: 0.0,
             first: true,
+            err_prev: 0.0,
         }
     }
 
@@ -256,6 +269,27 @@ impl Dop853 {
         core.counters.rejected += 1;
         self.last_rejected = true;
         self.h = h_new;
+    }
+
+    /// The factor h_new/h after an accepted step with estimate `err`. The step grows only as
+    /// far as the larger of this and the previous estimate allows: the estimate is the 5th-
+    /// order error squared over the 3rd-order one, which dips by 10–100 in one step as a
+    /// component of the 5th-order error passes through zero, and a step grown on a dip is
+    /// rejected next. It shrinks on this estimate alone. A step `clipped` short to meet
+    /// t_limit neither uses nor sets the memory (its estimate is of a shorter step). While
+    /// ramping up after init or a restart the growth is not capped.
+    fn growth(&mut self, err: f64, clipped: bool) -> f64 {
+        let asked = if clipped {
+            SAFETY / err.powf(EXPO)
+        } else {
+            let asked = SAFETY / err.max(self.err_prev).powf(EXPO);
+            self.err_prev = err;
+            asked
+        };
+        let fac_max = if self.first { FAC_MAX_FIRST } else { FAC_MAX };
+        // The ramp-up ends at the first estimate that asks for an ordinary growth.
+        self.first &= asked > FAC_MAX;
+        asked.clamp(FAC_MIN, fac_max)
     }
 
     /// Stages 2…12 and the 8th-order solution into `core.y_new`, its derivative (stage
@@ -394,6 +428,7 @@ impl Stepper for Dop853 {
         self.last_rejected = false;
         self.dense_ready = true;
         self.first = true;
+        self.err_prev = 0.0;
         Ok(())
     }
 
@@ -435,7 +470,6 @@ impl Stepper for Dop853 {
                 }
                 continue;
             }
-            let fac11 = err.powf(EXPO);
             if err <= 1.0 {
                 if self.lazy {
                     self.dense_ready = false;
@@ -444,9 +478,7 @@ impl Stepper for Dop853 {
                     self.dense_stages(sys, c, t, y, k1, k13, h)?;
                 }
                 self.h_step = h;
-                let fac_max = if self.first { FAC_MAX_FIRST } else { FAC_MAX };
-                self.first = false;
-                let mut h_new = h * (SAFETY / fac11).clamp(FAC_MIN, fac_max);
+                let mut h_new = h * self.growth(err, h < h_plan);
                 if self.last_rejected {
                     h_new = h_new.min(h);
                 }
@@ -459,7 +491,7 @@ impl Stepper for Dop853 {
                 core.accept(t_new);
                 return Ok(StepReport { t_prev: t, t: t_new, rejected });
             }
-            let h_new = h * (SAFETY / fac11).max(FAC_MIN);
+            let h_new = h * (SAFETY / err.powf(EXPO)).max(FAC_MIN_REJECTED);
             self.reject(core, &mut rejected, h_new);
             if h_new < h_min(t) {
                 return Err(IntegrateError::StepTooSmall { t, h: h_new });
@@ -490,6 +522,7 @@ impl Stepper for Dop853 {
         self.last_rejected = false;
         self.dense_ready = true;
         self.first = true;
+        self.err_prev = 0.0;
     }
 
     fn new_law<S: OdeSystem>(&mut self, core: &mut Core, sys: &S) -> Result<(), IntegrateError<S::Error>> {
@@ -565,8 +598,9 @@ mod tests {
     #[test]
     fn dop853_global_error_tracks_tolerance() {
         // Kepler, e = 0.5, two periods; as for Dormand–Prince, the worst error over the
-        // accepted points divided by rtol should stay roughly constant: measured 302,
-        // 347, 266, 199, 213, 90, 70, 87, 51 for rtol 1e-5 … 1e-11 (spread 6.8). Bound 30.
+        // accepted points divided by rtol should stay roughly constant: measured 33,
+        // 103, 266, 183, 263, 210, 134, 101, 76 for rtol 1e-5 … 1e-11 (spread 8.0; 302, 347,
+        // 266, 199, 213, 90, 70, 87, 51 with Hairer's controller). Bound 30.
         let (mut rtols, mut errors) = (Vec::new(), Vec::new());
         for k in 0..=8 {
             let rtol = 10f64.powf(-5.0 - 0.75 * k as f64);
@@ -583,15 +617,18 @@ mod tests {
 
     #[test]
     fn dop853_dense_output_is_as_accurate_as_the_step() {
-        // The interpolation error alone (against a tight solution from the step's own
-        // start), in the error test's scaled norm. Measured worst 1.19, 5.10, 6.14
-        // tolerance units at rtol 1e-6, 1e-9, 1e-11; bound 10: the interpolant stays
-        // within a small multiple of the tolerance everywhere.
+        // The dense output against a tight solution from the step's own start (the step's
+        // local error and the interpolant's together), in the error test's scaled norm.
+        // Measured worst 8.23, 5.43, 10.83 tolerance units at rtol 1e-6, 1e-9, 1e-11, each
+        // in a step across the pericentre whose estimate passed (θ = 0.9: the step's own
+        // error); 1.19, 5.10, 6.14 with Hairer's controller, whose rejections happened to
+        // place those steps elsewhere. Bound 15: the interpolant stays within a small
+        // multiple of the tolerance everywhere (a wrong coefficient costs orders).
         for rtol in [1e-6, 1e-9, 1e-11] {
             let (steps, worst) = kepler_dense_error(dop853(rtol, rtol, 4), rtol, || dop853(1e-14, 1e-14, 4));
             eprintln!("DOP853 rtol {rtol}: {steps} steps, worst dense error {worst} tolerance units");
             assert!(steps > 10, "the test needs several steps per orbit");
-            assert!(worst <= 10.0, "rtol {rtol}: dense error {worst} tolerance units");
+            assert!(worst <= 15.0, "rtol {rtol}: dense error {worst} tolerance units");
         }
     }
 
@@ -634,54 +671,120 @@ mod tests {
         assert_eq!(cl.rhs_evaluations + 3 * skipped, ce.rhs_evaluations);
     }
 
+    /// y'' = −ω²y with ω switched at t = 1 (a tether going taut, ω 1 → 300, or slack,
+    /// 300 → 1); integrated to t = 1 with the first law, restarted there with the second.
+    struct Switched(std::cell::Cell<f64>);
+    impl super::super::OdeSystem for Switched {
+        type Error = std::convert::Infallible;
+        fn rhs(&self, _t: f64, y: &[f64], d: &mut [f64]) -> Result<(), Self::Error> {
+            d[0] = y[1];
+            d[1] = -self.0.get().powi(2) * y[0];
+            Ok(())
+        }
+    }
+
+    /// An integrator at rtol 1e-10 run on ω = `before` to t = 1, then restarted there on
+    /// ω = `after` (with the new-law bound when `bound`), and its first step after.
+    fn switch(before: f64, after: f64, bound: bool) -> (Integrator, Switched, super::super::StepReport) {
+        let sys = Switched(std::cell::Cell::new(before));
+        let mut it = dop853(1e-10, 1e-10, 2);
+        it.init(&sys, 0.0, &[1.0, 0.0]).unwrap();
+        while it.t() < 1.0 {
+            it.step(&sys, 1.0).unwrap();
+        }
+        sys.0.set(after);
+        let y = it.y().to_vec();
+        it.restart(&sys, 1.0, &y).unwrap();
+        if bound {
+            it.new_law(&sys).unwrap();
+        }
+        let r = it.step(&sys, 20.0).unwrap();
+        (it, sys, r)
+    }
+
     #[test]
     fn a_restart_on_a_new_law_bounds_the_step_by_the_new_law() {
-        // y'' = −ω²y with ω = 1, then ω = 300 from t = 1 (a tether going taut): the step in
-        // use (0.36 at rtol 1e-10) is far too long for the new law. Measured: without the
-        // bound 5 trials are rejected (each cut by 3, 12 evaluations lost each); with it the
-        // first step (2.2e-5, Hairer's guess for the new law) passes and the first-step
-        // growth takes the next ones up to the new law's scale.
-        struct Switched(std::cell::Cell<f64>);
-        impl super::super::OdeSystem for Switched {
-            type Error = std::convert::Infallible;
-            fn rhs(&self, _t: f64, y: &[f64], d: &mut [f64]) -> Result<(), Self::Error> {
-                d[0] = y[1];
-                d[1] = -self.0.get().powi(2) * y[0];
-                Ok(())
-            }
-        }
+        // ω 1 → 300 at t = 1 (a tether going taut): the step in use (0.36 at rtol 1e-10) is
+        // far too long for the new law. Measured: without the bound 3 trials are rejected (5
+        // when a rejection cut the step by at most 3, Hairer's factor; with 10 the estimate's
+        // prediction is taken sooner), 12 evaluations lost each; with it the first step
+        // (2.2e-5, Hairer's guess for the new law) passes and the ramp-up takes the next
+        // ones up to the new law's scale.
         for bound in [false, true] {
-            let sys = Switched(std::cell::Cell::new(1.0));
-            let mut it = dop853(1e-10, 1e-10, 2);
-            it.init(&sys, 0.0, &[1.0, 0.0]).unwrap();
-            while it.t() < 1.0 {
-                it.step(&sys, 1.0).unwrap();
-            }
-            let before = it.h_next();
-            sys.0.set(300.0);
-            let y = it.y().to_vec();
-            it.restart(&sys, 1.0, &y).unwrap();
-            if bound {
-                it.new_law(&sys).unwrap();
-            }
-            let r = it.step(&sys, 2.0).unwrap();
-            eprintln!(
-                "bound {bound}: step before {before:.3e}, first after {:.3e}, {} rejected",
-                r.t - r.t_prev,
-                r.rejected
-            );
+            let (_, _, r) = switch(1.0, 300.0, bound);
+            eprintln!("bound {bound}: first step after {:.3e}, {} rejected", r.t - r.t_prev, r.rejected);
             if bound {
                 assert_eq!(r.rejected, 0, "{r:?}");
             } else {
-                assert!(r.rejected >= 2, "the case must need the bound: {r:?}");
+                assert!((2..=3).contains(&r.rejected), "the case must need the bound: {r:?}");
             }
         }
     }
 
     #[test]
+    fn after_a_restart_the_step_grows_as_far_as_its_estimates_ask() {
+        // ω 300 → 1 at t = 1 (a tether going slack): the restart keeps the taut law's step;
+        // the new law's scale at rtol 1e-10 is about 0.35. Measured growth factors of the
+        // ramp-up: 6.8, 6.8, 13.8 (estimates near round-off); with Hairer's cap of 6 from the
+        // second step on, as before, 7.5, 6, 6. Bound: each of the first three grows by more
+        // than 6.
+        let (mut it, sys, first) = switch(300.0, 1.0, true);
+        let mut h = first.t - first.t_prev;
+        for _ in 0..3 {
+            let r = it.step(&sys, 20.0).unwrap();
+            let growth = (r.t - r.t_prev) / h;
+            h = r.t - r.t_prev;
+            eprintln!("ramp-up: step {h:.3e}, grown {growth:.2} times");
+            assert!(growth > 6.0, "growth {growth}");
+        }
+        assert_eq!(it.counters().rejected, 0);
+    }
+
+    #[test]
+    fn the_step_grows_on_the_larger_of_its_last_two_estimates() {
+        // Kepler, e = 0.9, ten periods at rtol 1e-6 … 1e-12: DOP853's estimate (the 5th-order
+        // error squared over the 3rd-order one) dips by 10–100 in one step, and a step grown
+        // on such a dip is rejected next. Measured rejections (evaluations) at the four
+        // tolerances: 78 (4868), 169 (8330), 284 (13910), 124 (19100), 655 in all; growing on
+        // this estimate alone (Hairer's controller, as before): 101 (5129), 182 (8396), 299
+        // (14015), 151 (19229), 733. Bound 700 in all.
+        let e = 0.9;
+        let mut rejected = 0;
+        for rtol in [1e-6, 1e-8, 1e-10, 1e-12] {
+            let mut it = dop853(rtol, rtol, 4);
+            it.init(&Kepler, 0.0, &kepler_exact(e, 0.0)).unwrap();
+            run(&mut it, &Kepler, 20.0 * PI, |_, _| {});
+            let c = it.counters();
+            eprintln!("rtol {rtol:e}: {} rejected, {} evaluations", c.rejected, c.rhs_evaluations);
+            rejected += c.rejected;
+        }
+        assert!(rejected <= 700, "{rejected} rejections");
+    }
+
+    #[test]
+    fn on_the_oscillator_at_rtol_1e_10_dop853_takes_4_times_fewer_evaluations() {
+        // The ceiling of the verification cases' ratio (tests/integrators.rs): an oscillation
+        // (a taut tether's) over 20 periods, no events, at rtol 1e-10. Measured: DOP853 357
+        // steps of 0.35 against Dormand–Prince's 3103 of 0.040 (8.7 times longer), 4286 against
+        // 18620 evaluations (4.34 times fewer) when no dense output is read, 3.48 when it is in
+        // every step (15 evaluations a step); 3.05 / 2.44 at rtol 1e-8, 6.19 / 4.95 at 1e-12.
+        let t_end = 40.0 * PI;
+        let count = |mut it: Integrator, lazy: bool| {
+            it.set_lazy_dense(lazy);
+            it.init(&Oscillator, 0.0, &[1.0, 0.0]).unwrap();
+            run(&mut it, &Oscillator, t_end, |_, _| {});
+            it.counters().rhs_evaluations as f64
+        };
+        let a = count(dp5(1e-10, 1e-10, 2), false);
+        let (lazy, eager) = (a / count(dop853(1e-10, 1e-10, 2), true), a / count(dop853(1e-10, 1e-10, 2), false));
+        eprintln!("oscillator, rtol 1e-10: {lazy:.2} times fewer evaluations (dense output read in every step: {eager:.2})");
+        assert!((4.0..4.7).contains(&lazy) && (3.2..3.8).contains(&eager), "{lazy} {eager}");
+    }
+
+    #[test]
     fn dop853_takes_far_fewer_evaluations_than_dopri5_at_tight_tolerances() {
-        // Kepler, e = 0.5, two periods at rtol 1e-10. Measured: DOP853 1364 evaluations
-        // (error 1.0e-8), DOPRI5 2162 (error 3.9e-8): 1.6 times fewer for a quarter of the
+        // Kepler, e = 0.5, two periods at rtol 1e-10. Measured: DOP853 1370 evaluations
+        // (error 9.6e-9), DOPRI5 2162 (error 3.9e-8): 1.6 times fewer for a quarter of the
         // error. Bound 1.5 times.
         let e = 0.5;
         let t_end = 4.0 * PI;
