@@ -106,7 +106,7 @@ fn constant_added_mass_conserves_the_kirchhoff_impulse(kind: IntegratorKind) {
     assert!((v[v.len() - 1] - v[0]).abs() > 1e-3, "the added mass did nothing");
     eprintln!("Kirchhoff impulse drift with constant added mass: {drift:.2e}");
     // Integration error only, rtol 1e-11 over 3 s: measured Dormand–Prince (auto stays on
-    // it) 9.8e-12, DOP853 4.6e-12, RK4 at 1 ms 2.6e-12. 1e-10 is ten times the worst.
+    // it) 9.8e-12, DOP853 3.1e-12, RK4 at 1 ms 2.6e-12. 1e-10 is ten times the worst.
     // Radau IIA 7.2e-10, within its working tolerance 0.1·rtol^(2/3) = 4.6e-9: 5e-9. All
     // far below the share the added mass moves (the real-mass velocity alone changes by
     // over 3e-5 of itself, asserted above), which a wrong Munk term would upset.

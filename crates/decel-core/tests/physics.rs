@@ -56,7 +56,7 @@ fn torque_free_forebody_conserves_energy_and_angular_momentum(kind: IntegratorKi
     eprintln!("torque-free 100 s: energy drift {e_drift:.2e}, angular momentum drift {h_drift:.2e}");
     // Measured (energy, angular momentum) over 100 s at rtol 1e-12: Dormand–Prince (and
     // auto, which stays on it) 8.7e-14, 4.9e-13: the local errors, each below the
-    // tolerance, add up without growing. DOP853 5.6e-13, 1.1e-11: its global error runs
+    // tolerance, add up without growing. DOP853 6.3e-13, 9.6e-12: its global error runs
     // about ten times its rtol on this case (as in tests/integrators.rs). Radau IIA
     // 1.6e-10, 6.3e-10, within its transformed tolerance 0.1·rtol^(2/3) = 1e-9. RK4 at
     // dt = 10 ms (ω·dt ≈ 0.0065) 1.2e-13, 1.1e-12. Each bound is about 10–20 times the
@@ -110,8 +110,8 @@ fn two_bodies_conserve_momentum_and_energy_over_snatch_cycles(kind: IntegratorKi
     );
     // Each located line stretch restarts the integrator on the kink, so the error stays at
     // the tolerance's level (rtol 1e-12). Measured (momentum, angular momentum, energy):
-    // Dormand–Prince (auto stays on it) 3.0e-14, 1.2e-11, 5.4e-14; DOP853 2.1e-13,
-    // 9.7e-11, 2.5e-13; RK4 at dt = 0.2 ms (ω·dt ≈ 0.012 on the tether's 62 rad/s)
+    // Dormand–Prince (auto stays on it) 3.0e-14, 1.2e-11, 5.4e-14; DOP853 2.0e-13,
+    // 9.9e-11, 2.6e-13; RK4 at dt = 0.2 ms (ω·dt ≈ 0.012 on the tether's 62 rad/s)
     // 1.5e-14, 1.6e-12, 2.9e-12 (its energy error is its O(dt⁴) dissipation); Radau IIA
     // 2.9e-11, 1.2e-8, 3.9e-11 (its tolerance 0.1·rtol^(2/3) = 1e-9; the momentum, a linear
     // invariant every Runge–Kutta method keeps, drifts by what the simplified Newton
@@ -195,7 +195,7 @@ fn snatch_load_matches_the_two_mass_spring(kind: IntegratorKind) {
     let got = r.summary.peak_tension;
     eprintln!("snatch: peak {got:.3} N, two-mass spring {expect:.3} N, error {:.2e}", got / expect - 1.0);
     // Measured at rtol 1e-12 (the peak located on the dense output): Dormand–Prince (auto
-    // stays on it) 9e-12, DOP853 5.4e-11, RK4 at dt = 10 µs 7e-11. 1e-9 leaves 20–100 times
+    // stays on it) 9e-12, DOP853 9.0e-12, RK4 at dt = 10 µs 7e-11. 1e-9 leaves 20–100 times
     // those and is 6.6 million times finer than a missing cos²σ in the lines' axial
     // stiffness (0.66 % here). Radau IIA 2.0e-8: its dense output is the collocation
     // polynomial, of the stage order 3 (error O(h⁴) within a step, not the O(h⁶) of its
@@ -376,7 +376,7 @@ fn adaptive_error_follows_its_tolerance(kind: IntegratorKind) {
     }
     for (tol, e) in tols.iter().zip(&errors) {
         // The global error is the local errors (each under the tolerance) carried along:
-        // measured 2.0, 11 and 16 times rtol (Dormand–Prince), 0.33, 0.51, 1.3 (DOP853),
+        // measured 2.0, 11 and 16 times rtol (Dormand–Prince), 0.53, 0.38, 1.6 (DOP853),
         // 6.5, 21, 30 (Radau IIA, which works to 0.1·rtol^(2/3): 1.4, 1.0, 0.30 times that).
         // 30 times rtol is twice Dormand–Prince's worst; Radau is held to 3 times its
         // working tolerance, twice its worst.

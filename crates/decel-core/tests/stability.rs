@@ -206,8 +206,8 @@ fn planar_mode_is_the_longitudinal_subset(kind: IntegratorKind) {
     // The lock changes the derivative by rounding only, which may move the adaptive steps a
     // little: the histories agree to the integrator's tolerance (rtol 1e-8; the
     // stiff tension by a little more), not necessarily bitwise. Measured: Dormand–Prince,
-    // auto and RK4 bit for bit; Radau IIA within 1.6e-11 of each column's scale, DOP853
-    // 5.8e-10: 1e-5 holds every kind.
+    // auto, DOP853 and RK4 bit for bit (DOP853 5.8e-10 with Hairer's controller); Radau IIA
+    // within 1.6e-11 of each column's scale: 1e-5 holds every kind.
     // A lock that changed the in-plane physics would differ by far more.
     for name in ["x", "z", "vx", "vz", "q", "tension", "xp", "zp", "alpha_trail"] {
         let (a, b) = (full.history.column(name).unwrap(), planar.history.column(name).unwrap());

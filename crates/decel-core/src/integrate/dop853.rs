@@ -777,7 +777,9 @@ mod tests {
         };
         let a = count(dp5(1e-10, 1e-10, 2), false);
         let (lazy, eager) = (a / count(dop853(1e-10, 1e-10, 2), true), a / count(dop853(1e-10, 1e-10, 2), false));
-        eprintln!("oscillator, rtol 1e-10: {lazy:.2} times fewer evaluations (dense output read in every step: {eager:.2})");
+        eprintln!(
+            "oscillator, rtol 1e-10: {lazy:.2} times fewer evaluations (dense output read in every step: {eager:.2})"
+        );
         assert!((4.0..4.7).contains(&lazy) && (3.2..3.8).contains(&eager), "{lazy} {eager}");
     }
 
