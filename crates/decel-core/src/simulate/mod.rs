@@ -40,8 +40,11 @@ use triggers::{Condition, EventRef, Target};
 
 /// Most steps a run may take before it is stopped as runaway.
 const STEP_BUDGET: u64 = 20_000_000;
-/// Quaternion norm drift beyond which the state is renormalised (and the integrator restarted).
-const RENORMALISE_DRIFT: f64 = 1e-9;
+/// Quaternion norm drift beyond which the state is renormalised (and the integrator
+/// restarted, which costs an evaluation and the step controller's memory). The derivative
+/// reads q/|q|, so the drift changes nothing physical: this only keeps it bounded, a
+/// tenth of the 10⁻⁶ at which the run warns.
+const RENORMALISE_DRIFT: f64 = 1e-7;
 
 /// An event of the run. Its numbers are data: `detail` is a template whose `{name}` (or
 /// `{name:.N}`, N decimals) placeholders stand for `values`, and [`Event::detail_in`]
@@ -194,8 +197,8 @@ pub struct Options<'a> {
     pub summary_only: bool,
     /// Start from this state instead of the case's initial conditions (e.g. a trim).
     pub initial_state: Option<&'a [f64]>,
-    /// Leave the history's columns to be computed from [`RunResult::rows`] by [`history`]
-    /// when they are read: the history then has its names only.
+    /// Leave the history to be computed from [`RunResult::rows`] by [`history`] when it is
+    /// read: [`RunResult::history`] is then empty.
     pub defer_columns: bool,
 }
 
@@ -965,8 +968,13 @@ impl<'a> Run<'a> {
             forebody_oscillation: self.tracker.stabilisation.forebody.figures(),
             canopy_oscillation: self.tracker.stabilisation.canopy.figures(),
         };
-        let history = History { names: Layout::new(self.model).names, ..Default::default() };
-        RunResult { history, rows: self.rows, events: self.events, summary, departed_momentum: self.departed }
+        RunResult {
+            history: History::default(),
+            rows: self.rows,
+            events: self.events,
+            summary,
+            departed_momentum: self.departed,
+        }
     }
 }
 
