@@ -45,9 +45,9 @@ fn difference(r: &RunResult, reference: &RunResult) -> f64 {
 ///
 /// | case | adaptive | auto | implicit | dop853 |
 /// | --- | --- | --- | --- | --- |
-/// | torque-free 20 s | 9.6e-9 / 5.7e-10 | same | 4.2e-7 / 1.4e-8 | 7.4e-8 / 7.6e-10 |
-/// | snatch cycles | 8.8e-5 / 8.2e-7 | same | 3.4e-5 / 4.3e-6 | 2.3e-5 / 2.7e-7 |
-/// | snatch cycles, gravity | 8.2e-5 / 7.1e-7 | same | 3.5e-5 / 3.8e-6 | 1.2e-6 / 3.1e-7 |
+/// | torque-free 20 s | 5.7e-8 / 5.7e-10 | same | 4.2e-7 / 1.4e-8 | 7.4e-8 / 7.6e-10 |
+/// | snatch cycles | 9.5e-5 / 8.2e-7 | same | 3.4e-5 / 4.3e-6 | 2.4e-5 / 3.1e-7 |
+/// | snatch cycles, gravity | 8.9e-5 / 7.1e-7 | same | 3.5e-5 / 3.8e-6 | 8.7e-7 / 3.4e-7 |
 /// | two-mass snatch | 3.6e-8 / 5.2e-10 | same | 2.7e-7 / 1.3e-8 | 5.0e-8 / 8.6e-10 |
 /// | terminal descent | 8.6e-9 / 1.0e-10 | same | 2.9e-8 / 1.1e-9 | 5.2e-8 / 1.5e-9 |
 ///
@@ -89,8 +89,8 @@ fn implicit_and_auto_reproduce_the_adaptive_solution_of_every_verification_case(
 }
 
 /// DOP853 against Dormand–Prince at rtol 1e-10, derivative evaluations (deterministic):
-/// measured torque-free 254 / 770 (3.03 times fewer), snatch cycles 2058 / 4802 (2.33; 13
-/// rejected steps), with gravity 2088 / 4802 (2.30; 13), two-mass snatch 177 / 310 (1.75),
+/// measured torque-free 254 / 770 (3.03 times fewer), snatch cycles 2057 / 4802 (2.33; 13
+/// rejected steps), with gravity 2087 / 4802 (2.30; 13), two-mass snatch 177 / 310 (1.75),
 /// terminal descent 1274 / 1724 (1.35; 15). With Hairer's controller (before the changes of
 /// docs/model.md 10: rejections cut by up to 10, growth on the larger of the last two
 /// estimates, the uncapped ramp-up): 254, 2355 (34 rejected), 2400, 186, 1286 (19). The
