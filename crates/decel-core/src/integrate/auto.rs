@@ -4,8 +4,15 @@
 //! * To implicit: Hairer's test in DOPRI5. After each accepted explicit step,
 //!   h·|λ| ≈ h·‖k7 − k6‖/‖y₁ − y⁽⁶⁾‖ (both stages at t + h, so their difference sees the
 //!   dominant eigenvalue). Above 3.25 the step is on the stability boundary: held there by
-//!   stability, not accuracy. Fifteen such steps (six in a row below it reset the count)
-//!   declare the problem stiff.
+//!   stability, not accuracy. Eight such steps (six in a row below it reset the count)
+//!   declare the problem stiff: Hairer's fifteen are for a Jacobian of n evaluations and
+//!   an LU of n³; Radau's step here costs a fraction of that (its Newton systems drop
+//!   their kinematic and non-rotating rows, implicit/linear.rs), and on a descent's taut
+//!   tether the explicit steps at the boundary alternate with ones below it, so fifteen
+//!   took twice as long (peer descent: switch at 2.14 s, 816 evaluations; eight: 1.50 s,
+//!   707; five switched while Radau's steps were no longer than Dormand–Prince's and
+//!   took a third Jacobian). The verification cases stay explicit but for the terminal
+//!   descent (three implicit steps at rtol 1e-8, fewer evaluations).
 //! * Back to explicit (as LSODA compares the two methods' steps): with the implicit
 //!   method's Jacobian, the spectral radius ρ by power iteration; when the implicit step h
 //!   is within the explicit method's stability limit (h·ρ ≤ 3, so Dormand–Prince could
@@ -23,7 +30,7 @@ use super::{Core, IntegrateError, OdeSystem, StepReport, Stepper};
 
 /// Hairer's bound on h·|λ| for Dormand–Prince, and his counts.
 const STIFF_HLAMB: f64 = 3.25;
-const STIFF_STEPS: u32 = 15;
+const STIFF_STEPS: u32 = 8;
 const NONSTIFF_RESET: u32 = 6;
 /// Switch back when h·ρ stays at or below this for `NONSTIFF_STEPS` implicit steps.
 const EXPLICIT_STABLE_HRHO: f64 = 3.0;
