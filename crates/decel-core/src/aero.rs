@@ -48,6 +48,56 @@ pub struct ForebodyAero {
     /// CY, Cl, Cn; None for an axisymmetric body [OPSYM].
     pub lateral: Option<Box<[Table3; 3]>>,
     pub damping: Damping,
+    /// What a lookup can skip, from [`ForebodyAero::prepared`] (the default skips nothing).
+    pub shortcuts: Shortcuts,
+}
+
+/// Work a lookup of the forebody's coefficients can leave out, found once from its tables.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Shortcuts {
+    /// The moment's α grid is the force's: one search serves both.
+    pub shared_alpha: bool,
+    /// No value depends on the roll angle (no lateral tables; roll dropped from every
+    /// table as degenerate) and no roll angle leaves its grid: the lookup needs no roll.
+    pub roll_free: bool,
+    /// CA, CN and Cm share one α search and one two-dimensional layout: one set of
+    /// corners serves the three ([`Table3::corners`]).
+    pub static_corners: bool,
+    /// The damping tables Cmq and Cnr share one two-dimensional layout.
+    pub damping_corners: bool,
+}
+
+/// The values of tables of one layout at one lookup, the index work done once when
+/// `shared` (the layouts known equal) and the kernel allows it, else table by table.
+#[inline(always)]
+fn eval_all<const K: usize>(tables: [&Table3; K], shared: bool, l0: Loc, l1: Loc, l2: Loc) -> [f64; K] {
+    // Loops, not `array::map`, which is not inlined away.
+    let mut out = [0.0; K];
+    match tables[0].corners(l0, l1, l2) {
+        Some(c) if shared => {
+            for (v, t) in out.iter_mut().zip(tables) {
+                *v = t.eval_corners(&c);
+            }
+        }
+        _ => {
+            for (v, t) in out.iter_mut().zip(tables) {
+                *v = t.eval_loc(l0, l1, l2);
+            }
+        }
+    }
+    out
+}
+
+/// Whether tables have one two-dimensional layout.
+fn one_layout(tables: &[&Table3]) -> bool {
+    tables[0].layout().is_some() && tables.iter().all(|t| t.layout() == tables[0].layout())
+}
+
+/// Whether every roll angle −π…π (0…π for a mirror) lies on a roll grid.
+fn roll_inside(grid: &Grid, mirror: bool) -> bool {
+    let p = grid.points();
+    let low = if mirror { 0.0 } else { -std::f64::consts::PI };
+    p.len() == 1 || (p[0] <= low && p[p.len() - 1] >= std::f64::consts::PI)
 }
 
 /// Coefficients at one flight condition.
@@ -67,21 +117,46 @@ pub struct ForebodyCoefficients {
 }
 
 impl ForebodyAero {
+    /// The same tables with their [`Shortcuts`] found.
+    pub fn prepared(mut self) -> ForebodyAero {
+        let free = |t: &Table3| !t.depends_on(1);
+        let damping_free = match &self.damping {
+            Damping::Constant(_) => true,
+            Damping::Tables { roll, mirror, tables, .. } => roll_inside(roll, *mirror) && tables.iter().all(free),
+        };
+        let shared_alpha = self.alpha_force.points() == self.alpha_moment.points();
+        self.shortcuts = Shortcuts {
+            shared_alpha,
+            static_corners: shared_alpha && one_layout(&[&self.ca, &self.cn, &self.cm]),
+            damping_corners: matches!(&self.damping, Damping::Tables { tables, .. } if one_layout(&[&tables[1], &tables[2]])),
+            roll_free: self.lateral.is_none()
+                && [&self.ca, &self.cn, &self.cm].into_iter().all(free)
+                && roll_inside(&self.roll, self.mirror)
+                && damping_free,
+        };
+        self
+    }
+
     /// Look up every coefficient at Mach `mach`, total angle of attack `alpha` and
     /// aerodynamic roll angle `roll` (−π…π), applying the mirror symmetry.
     #[inline]
     pub fn coefficients(&self, mach: f64, alpha: f64, roll: f64) -> ForebodyCoefficients {
         let (roll_lookup, sign) = if self.mirror && roll < 0.0 { (-roll, -1.0) } else { (roll, 1.0) };
+        let sc = self.shortcuts;
+        // Roll free: no value depends on the roll and it is never clamped (any roll reads
+        // as a node, which a NaN roll cannot be, but a NaN velocity has a NaN α too).
+        let on_node = Loc { i: 0, frac: 0.0, clamped: false };
         let lm = self.mach.locate(mach);
-        let lr = self.roll.locate(roll_lookup);
+        let lr = if sc.roll_free { on_node } else { self.roll.locate(roll_lookup) };
         let lf = self.alpha_force.locate(alpha);
-        let la = self.alpha_moment.locate(alpha);
-        let mut c = ForebodyCoefficients {
-            ca: self.ca.eval_loc(lm, lr, lf),
-            cn: self.cn.eval_loc(lm, lr, lf),
-            cm: self.cm.eval_loc(lm, lr, la),
-            ..Default::default()
-        };
+        let la = if sc.shared_alpha { lf } else { self.alpha_moment.locate(alpha) };
+        let mut c = ForebodyCoefficients::default();
+        if sc.static_corners {
+            [c.ca, c.cn, c.cm] = eval_all([&self.ca, &self.cn, &self.cm], true, lm, lr, lf);
+        } else {
+            [c.ca, c.cn] = eval_all([&self.ca, &self.cn], false, lm, lr, lf);
+            c.cm = self.cm.eval_loc(lm, lr, la);
+        }
         if let Some(t) = &self.lateral {
             c.cy = sign * t[0].eval_loc(lm, lr, lf);
             c.cl = sign * t[1].eval_loc(lm, lr, la);
@@ -96,10 +171,10 @@ impl ForebodyAero {
             Damping::Tables { mach: gm, roll: gr, alpha: ga, mirror, tables } => {
                 // Damping is looked up at |φ| with no change of sign (model.md 6).
                 let r = if *mirror { roll.abs() } else { roll };
-                let (m, r, a) = (gm.locate(mach), gr.locate(r), ga.locate(alpha));
+                let r = if sc.roll_free { on_node } else { gr.locate(r) };
+                let (m, a) = (gm.locate(mach), ga.locate(alpha));
                 c.clp = tables[0].eval_loc(m, r, a);
-                c.cmq = tables[1].eval_loc(m, r, a);
-                c.cnr = tables[2].eval_loc(m, r, a);
+                [c.cmq, c.cnr] = eval_all([&tables[1], &tables[2]], sc.damping_corners, m, r, a);
                 if m.clamped || r.clamped || a.clamped {
                     c.clamped |= clamp::FOREBODY_DAMPING;
                 }
@@ -168,12 +243,29 @@ pub fn cross_flow(v: &Vec3) -> (f64, f64, f64) {
 /// and speed of sound `a`, for reference area `s` and length `d`.
 #[inline]
 pub fn forebody_loads(aero: &ForebodyAero, v: &Vec3, omega: &Vec3, rho: f64, a: f64, s: f64, d: f64) -> ForebodyLoads {
+    forebody_loads_with(aero, v, omega, rho, a, s, d, true)
+}
+
+/// [`forebody_loads`]; without `want_roll` the roll angle [`ForebodyLoads::roll`] is left
+/// 0 when the lookup has no use for it ([`Shortcuts::roll_free`]: the derivative's case).
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+pub fn forebody_loads_with(
+    aero: &ForebodyAero,
+    v: &Vec3,
+    omega: &Vec3,
+    rho: f64,
+    a: f64,
+    s: f64,
+    d: f64,
+    want_roll: bool,
+) -> ForebodyLoads {
     let speed = v.norm();
     if speed == 0.0 {
         return ForebodyLoads::default();
     }
     let (alpha, sr, cr) = cross_flow(v);
-    let roll = roll_angle(v);
+    let roll = if want_roll || !aero.shortcuts.roll_free { roll_angle(v) } else { 0.0 };
     let mach = speed / a;
     let qbar = 0.5 * rho * speed * speed;
     let c = aero.coefficients(mach, alpha, roll);
@@ -236,6 +328,7 @@ pub fn decelerator_loads(aero: &DeceleratorAero, v: &Vec3, rho: f64, a: f64, sp:
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::f64::consts::PI;
 
     fn flat(v: f64) -> Table3 {
         Table3::from_nested(
@@ -260,7 +353,9 @@ mod tests {
             cm: flat(cm),
             lateral: Some(Box::new([flat(cy), flat(cl), flat(cnn)])),
             damping: Damping::Constant([0.0; 3]),
+            shortcuts: Shortcuts::default(),
         }
+        .prepared()
     }
 
     #[test]
@@ -307,6 +402,78 @@ mod tests {
         let c_neg = aero.coefficients(0.5, 0.3, -0.7);
         assert_eq!((c_pos.cy, c_pos.cl, c_pos.cn_yaw), (-c_neg.cy, -c_neg.cl, -c_neg.cn_yaw));
         assert_eq!((c_pos.ca, c_pos.cn, c_pos.cm), (c_neg.ca, c_neg.cn, c_neg.cm));
+    }
+
+    /// A table over `g` whose values depend on the dimensions marked in `on` only.
+    fn table_on(g: [&Grid; 3], on: [bool; 3], seed: f64) -> Table3 {
+        let v = |d: usize, i: usize| if on[d] { (seed * (d + 1) as f64 + i as f64).sin() } else { 0.0 };
+        let nested = (0..g[0].len())
+            .map(|i| {
+                (0..g[1].len())
+                    .map(|j| (0..g[2].len()).map(|k| v(0, i) + v(1, j) * v(2, k) + v(2, k)).collect())
+                    .collect()
+            })
+            .collect();
+        Table3::from_nested(g[0].clone(), g[1].clone(), g[2].clone(), nested).unwrap()
+    }
+
+    /// The sample's kind of tables: an axisymmetric body, two equal roll points, one α grid
+    /// for forces and moments, damping tables over their own grids (Clp constant).
+    fn sample_like(roll_on: bool) -> ForebodyAero {
+        let grid = |p: &[f64]| Grid::new(p.to_vec()).unwrap();
+        let (mach, roll, alpha) =
+            (grid(&[0.0, 0.4, 0.8, 1.2, 2.0]), grid(&[0.0, PI]), grid(&[0.0, 0.2, 0.8, 1.6, 2.4, PI]));
+        let (dm, da) = (grid(&[0.0, 0.6, 1.0, 2.0]), grid(&[0.0, 0.5, 1.0, 1.5, 2.0, 2.6, 3.0, PI]));
+        let g = [&mach, &roll, &alpha];
+        let on = [true, roll_on, true];
+        let dg = [&dm, &roll, &da];
+        let damping = Box::new([table_on(dg, [false; 3], 0.0), table_on(dg, on, 0.7), table_on(dg, on, 1.3)]);
+        ForebodyAero {
+            ca: table_on(g, on, 0.3),
+            cn: table_on(g, on, 0.5),
+            cm: table_on(g, on, 0.9),
+            lateral: None,
+            damping: Damping::Tables {
+                mach: dm.clone(),
+                roll: roll.clone(),
+                alpha: da.clone(),
+                mirror: true,
+                tables: damping,
+            },
+            mirror: true,
+            alpha_force: alpha.clone(),
+            alpha_moment: alpha,
+            mach,
+            roll,
+            shortcuts: Shortcuts::default(),
+        }
+        .prepared()
+    }
+
+    #[test]
+    fn shortcuts_give_the_full_lookup_bit_for_bit() {
+        let aero = sample_like(false);
+        let all = Shortcuts { shared_alpha: true, roll_free: true, static_corners: true, damping_corners: true };
+        assert_eq!(aero.shortcuts, all, "the sample's kind of tables takes every shortcut");
+        let mut full = aero.clone();
+        full.shortcuts = Shortcuts::default();
+        // Mach and α inside, on the nodes and beyond both ends (clamped); roll all round.
+        let machs = (0..=24).map(|i| -0.1 + 0.1 * i as f64);
+        for (i, m) in machs.enumerate() {
+            for j in 0..=40 {
+                let alpha = -0.05 + (PI + 0.1) * j as f64 / 40.0;
+                let roll = -PI + 2.0 * PI * ((i * 41 + j) % 17) as f64 / 16.0;
+                assert_eq!(aero.coefficients(m, alpha, roll), full.coefficients(m, alpha, roll), "{m} {alpha} {roll}");
+            }
+        }
+        let nan = aero.coefficients(0.5, f64::NAN, 0.0);
+        assert!(nan.ca.is_nan() && nan.cm.is_nan() && nan.cmq.is_nan());
+        // Where the roll matters no roll shortcut is taken (the α and corner ones still are).
+        let rolled = sample_like(true);
+        assert!(!rolled.shortcuts.roll_free && rolled.shortcuts.shared_alpha);
+        let mut lateral = aero.clone();
+        lateral.lateral = Some(Box::new([aero.ca.clone(), aero.cn.clone(), aero.cm.clone()]));
+        assert!(!lateral.prepared().shortcuts.roll_free);
     }
 
     #[test]
