@@ -23,8 +23,9 @@ fly the same total mass (payload + canopy + lines); decel's canopy added mass an
 tether's stretch have no counterpart in RocketPy (their effect on the time to the floor is
 below 0.1 %, which the script checks).
 
-Figures only: the median wall time of each call from Python (decel's with its history as
-a pandas frame, and summary-only as a study runs it), how much of decel's is the core's
+Figures only: the median wall time of each call from Python (decel's with its history
+kept, its history read as a pandas frame, and summary-only as a study runs it), how much
+of decel's is the core's
 run and how much the Python call path around it, the speed-up and the two times to the
 floor."""
 
@@ -124,17 +125,25 @@ def main() -> None:
     profile = decel_density_profile()
     print(f"decel density profile: {len(profile)} points, {profile[0][0]:.0f} to {profile[-1][0]:.0f} m")
     fly = rocketpy_flight(profile)
-    # decel with its history (a row a second, as a pandas frame) and summary-only (as a
-    # study runs); adaptive (Dormand-Prince, held by the tether's stability) for scale.
-    runs = [("auto", True), ("auto", False), ("implicit", True), ("adaptive", True)]
+    # decel with its history (a row a second: kept as the rows' states, or read as a pandas
+    # frame, whose columns are computed then) and summary-only (as a study runs); adaptive
+    # (Dormand-Prince, held by the tether's stability) for scale.
+    runs = [("auto", "kept"), ("auto", "frame"), ("auto", "summary only"), ("implicit", "kept"), ("adaptive", "kept")]
     cases = [case(integrator, args.rtol) for integrator, _ in runs]
+
+    def call(c, history):
+        r = decel.simulate(c, history=history != "summary only")
+        if history == "frame":
+            r.history
+        return r
+
     # Rounds of a block of calls of each, so that RocketPy and decel share whatever load
     # the machine has; the first call of a block warms its caches up and is not counted;
     # the medians over the rest.
     walls = {k: [] for k in ["rocketpy", *range(len(runs))]}
     cores = {k: [] for k in range(len(runs))}
     last = {}
-    calls = {"rocketpy": fly} | {k: (lambda c=c, h=h: decel.simulate(c, history=h)) for k, (c, (_, h)) in enumerate(zip(cases, runs))}
+    calls = {"rocketpy": fly} | {k: (lambda c=c, h=h: call(c, h)) for k, (c, (_, h)) in enumerate(zip(cases, runs))}
     for _ in range(args.rounds):
         for k, fn in calls.items():
             for i in range(args.block):
@@ -145,14 +154,14 @@ def main() -> None:
                         cores[k].append(last[k].summary["wall_seconds"])
     rp_wall, rp_floor = statistics.median(walls["rocketpy"]), float(last["rocketpy"].t_final)
 
-    print(f"\n{'':28s} {'wall (median)':>14s} {'time to floor':>14s}")
+    print(f"\n{'':28s} {'wall (median)':>14s} {'time to floor':>14s}   (the rest: the Python call path and, read as a frame, the history's columns)")
     print(f"{'RocketPy 3 DOF point mass':28s} {rp_wall * 1e3:11.2f} ms {rp_floor:12.4f} s   (10 times faster: {rp_wall * 1e2:.3f} ms)")
     for k, (integrator, history) in enumerate(runs):
         wall, core, s = statistics.median(walls[k]), statistics.median(cores[k]), last[k].summary
-        label = f"decel {integrator}" + ("" if history else ", summary only")
+        label = f"decel {integrator}, {history}"
         print(
             f"{label:28s} {wall * 1e3:11.2f} ms {s['t_end']:12.4f} s   "
-            f"{s['steps']} steps ({s['implicit_steps']} implicit), {s['rhs_evaluations']} rhs; core {core * 1e3:.2f} ms + Python {(wall - core) * 1e3:.2f} ms; "
+            f"{s['steps']} steps ({s['implicit_steps']} implicit), {s['rhs_evaluations']} rhs; core's run {core * 1e3:.2f} ms + the rest {(wall - core) * 1e3:.2f} ms; "
             f"{rp_wall / wall:.1f} times faster than RocketPy, floor {100 * (s['t_end'] / rp_floor - 1):+.3f} %"
         )
 
