@@ -316,7 +316,9 @@ pub fn decelerator_loads(aero: &DeceleratorAero, v: &Vec3, rho: f64, a: f64, sp:
     let mach = speed / a;
     let qbar = 0.5 * rho * speed * speed;
     let (lm, la) = (aero.mach.locate(mach), aero.alpha.locate(alpha));
-    let (ca, cn, cm) = (aero.ca.eval_loc(lm, la), aero.cn.eval_loc(lm, la), aero.cm.eval_loc(lm, la));
+    // The three tables are on one pair of grids: one set of corners.
+    let c = aero.ca.corners(lm, la);
+    let (ca, cn, cm) = (aero.ca.eval_corners(&c), aero.cn.eval_corners(&c), aero.cm.eval_corners(&c));
     let qs = qbar * sp;
     let force = qs * Vec3::new(-ca, cn * sr, cn * cr);
     // No roll moment: the swivel passes none.

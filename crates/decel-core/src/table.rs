@@ -322,6 +322,18 @@ impl Table1 {
     }
 }
 
+/// Where a lookup falls in a [`Table2`]: the lower corner's offset, the steps to the
+/// others and the fractions; the same for every table on the same grids.
+#[derive(Clone, Copy, Debug)]
+pub struct Corners2 {
+    base: usize,
+    n1: usize,
+    len: usize,
+    steps: [usize; 2],
+    f0: f64,
+    f1: f64,
+}
+
 /// A table of two variables, values row-major `[i0][i1]`.
 #[derive(Clone, Debug)]
 pub struct Table2 {
@@ -377,12 +389,27 @@ impl Table2 {
     /// Value at precomputed locations on [`Table2::g0`], [`Table2::g1`].
     #[inline]
     pub fn eval_loc(&self, l0: Loc, l1: Loc) -> f64 {
-        let [s0, s1] = self.steps;
+        self.eval_corners(&self.corners(l0, l1))
+    }
+
+    /// The corners of a lookup at these locations, shared by every table on the same
+    /// grids ([`Table2::eval_corners`]).
+    #[inline(always)]
+    pub fn corners(&self, l0: Loc, l1: Loc) -> Corners2 {
+        let n1 = self.g1.len();
+        Corners2 { base: l0.i * n1 + l1.i, n1, len: self.values.len(), steps: self.steps, f0: l0.frac, f1: l1.frac }
+    }
+
+    /// [`Table2::eval_loc`] bit for bit at corners from a table on the same grids (checked:
+    /// the same row length and number of values).
+    #[inline(always)]
+    pub fn eval_corners(&self, c: &Corners2) -> f64 {
+        assert!(c.n1 == self.g1.len() && c.len == self.values.len(), "corners of a table on other grids");
+        let [s0, s1] = c.steps;
         let v = &self.values;
-        let base = l0.i * self.g1.len() + l1.i;
-        let lo = lerp(v[base], v[base + s1], l1.frac);
-        let hi = lerp(v[base + s0], v[base + s0 + s1], l1.frac);
-        lerp(lo, hi, l0.frac)
+        let lo = lerp(v[c.base], v[c.base + s1], c.f1);
+        let hi = lerp(v[c.base + s0], v[c.base + s0 + s1], c.f1);
+        lerp(lo, hi, c.f0)
     }
 
     /// Value at `(x0, x1)` and whether either coordinate was clamped.

@@ -22,13 +22,16 @@
 pub struct StrainTable {
     load: Vec<f64>,
     strain: Vec<f64>,
+    /// Each segment's compliance dε/dP, computed once.
+    slope: Vec<f64>,
 }
 
 impl StrainTable {
     /// The case validation guarantees ≥ 2 points from (0, 0), both increasing strictly.
     pub fn new(load: Vec<f64>, strain: Vec<f64>) -> Self {
         debug_assert!(load.len() >= 2 && load.len() == strain.len());
-        StrainTable { load, strain }
+        let slope = load.windows(2).zip(strain.windows(2)).map(|(p, e)| (e[1] - e[0]) / (p[1] - p[0])).collect();
+        StrainTable { load, strain, slope }
     }
 
     /// Strain at a load, the last segment extended beyond the table.
@@ -52,7 +55,7 @@ impl StrainTable {
     }
 
     fn slopes(&self) -> impl Iterator<Item = f64> + '_ {
-        self.load.windows(2).zip(self.strain.windows(2)).map(|(p, e)| (e[1] - e[0]) / (p[1] - p[0]))
+        self.slope.iter().copied()
     }
 
     pub fn loads(&self) -> &[f64] {
@@ -65,8 +68,7 @@ impl StrainTable {
     fn segment(&self, i: usize) -> (f64, f64, f64, f64) {
         let n = self.load.len();
         let (p0, p1) = (self.load[i], self.load[i + 1]);
-        let slope = (self.strain[i + 1] - self.strain[i]) / (p1 - p0);
-        (p0, if i + 2 == n { f64::INFINITY } else { p1 }, self.strain[i], slope)
+        (p0, if i + 2 == n { f64::INFINITY } else { p1 }, self.strain[i], self.slope[i])
     }
 }
 
