@@ -160,4 +160,18 @@ impl Stepper for Auto {
             self.explicit.h_next()
         }
     }
+
+    fn set_lazy_dense(&mut self, lazy: bool) {
+        self.explicit.set_lazy_dense(lazy);
+        self.implicit.set_lazy_dense(lazy);
+    }
+
+    /// The dense output of the method that took the last step.
+    fn prepare_dense<S: OdeSystem>(&mut self, core: &mut Core, sys: &S) -> Result<(), IntegrateError<S::Error>> {
+        if self.last_by_implicit {
+            self.implicit.prepare_dense(core, sys)
+        } else {
+            self.explicit.prepare_dense(core, sys)
+        }
+    }
 }
