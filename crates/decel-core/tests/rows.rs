@@ -22,15 +22,20 @@ fn summary_text(r: &RunResult) -> String {
     format!("{s:?}")
 }
 
+/// The sample and every verification case.
+fn cases() -> Vec<(String, Model)> {
+    let mut cases = vec![("sample".to_string(), sample())];
+    cases.extend(verification_cases().into_iter().map(|(n, m)| (n.to_string(), m)));
+    cases
+}
+
 fn same_bits(a: f64, b: f64) -> bool {
     a.to_bits() == b.to_bits() || a.is_nan() && b.is_nan()
 }
 
 #[test]
 fn a_summary_only_run_has_the_summary_and_last_row_of_a_full_run() {
-    let mut cases = vec![("sample".to_string(), sample())];
-    cases.extend(verification_cases().into_iter().map(|(n, m)| (n.to_string(), m)));
-    for (name, model) in cases {
+    for (name, model) in cases() {
         let full = simulate_with(&model, &Options::default());
         let quick = simulate_with(&model, &Options { summary_only: true, ..Default::default() });
         assert_eq!(summary_text(&quick), summary_text(&full), "{name}");
@@ -76,9 +81,7 @@ fn each_row_reads_a_fresh_evaluation_of_its_state() {
 #[test]
 fn deferred_columns_are_the_columns_of_a_run_that_computes_them() {
     // Exact: the same states through the same evaluation, at the end or later.
-    let mut cases = vec![("sample".to_string(), sample())];
-    cases.extend(verification_cases().into_iter().map(|(n, m)| (n.to_string(), m)));
-    for (name, model) in cases {
+    for (name, model) in cases() {
         let eager = simulate_with(&model, &Options::default());
         let lazy = simulate_with(&model, &Options { defer_columns: true, ..Default::default() });
         assert_eq!(summary_text(&lazy), summary_text(&eager), "{name}");

@@ -26,7 +26,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
 use crate::case::{IntegratorKind, Units};
-use crate::dynamics::{self, Discrete, Probe, Snapshot};
+use crate::dynamics::{self, Discrete, Probe};
 use crate::error::RunError;
 use crate::frames::{quat_from_dcm, quat_norm, Vec3};
 use crate::inflation::{Inflation, Switch};
@@ -266,8 +266,6 @@ struct Run<'a> {
     g_scratch: Vec<f64>,
     conservative: bool,
     progress: Option<&'a AtomicU64>,
-    /// Where a row's state that fails to evaluate is evaluated for its error.
-    spare: Snapshot,
     warnings: Vec<String>,
 }
 
@@ -338,7 +336,6 @@ impl<'a> Run<'a> {
             g_scratch: vec![0.0; n_g],
             conservative: conserves_energy(model),
             progress: None,
-            spare: Snapshot::default(),
             warnings: Vec::new(),
         }
     }
@@ -360,9 +357,9 @@ impl<'a> Run<'a> {
     /// Record a row (and the tracked figures) for a state: the state now, its columns
     /// when the history is read (rows.rs).
     fn record(&mut self, t: f64, y: &[f64]) -> Result<(), RunError> {
-        let sample = rows::sample(self.model, &self.sys.disc, t, y, &mut self.spare)?;
+        let sample = rows::sample(self.model, &self.sys.disc, t, y)?;
         self.tracker.observe(&sample);
-        self.rows.push(t, y, &self.sys.disc, self.tracker.stabilisation.values(), self.model.decelerators.len());
+        self.rows.push(t, y, &self.sys.disc, self.tracker.stabilisation.values());
         Ok(())
     }
 

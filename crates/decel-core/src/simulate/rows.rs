@@ -9,7 +9,7 @@
 
 use crate::aero::cross_flow;
 use crate::atmosphere::{MAX_ALTITUDE, MIN_ALTITUDE};
-use crate::dynamics::{evaluate_into, Snapshot};
+use crate::dynamics::{evaluate, evaluate_into, Snapshot};
 use crate::error::RunError;
 use crate::frames::Vec3;
 use crate::mode::{Discrete, Lifecycle};
@@ -68,7 +68,7 @@ impl Rows {
     /// Add a row. One at the time of the last (an event on an output time) replaces it, so
     /// times increase strictly and the row shows the state after the event; a summary-only
     /// store keeps only the newest.
-    pub(crate) fn push(&mut self, t: f64, y: &[f64], disc: &Discrete, signed: [f64; 2], decelerators: usize) {
+    pub(crate) fn push(&mut self, t: f64, y: &[f64], disc: &Discrete, signed: [f64; 2]) {
         let replace = self.t.last().is_some_and(|lt| (t - lt).abs() <= 1e-12 * t.abs().max(1.0));
         if self.keep_last || replace {
             self.pop();
@@ -78,6 +78,7 @@ impl Rows {
         self.states.extend_from_slice(y);
         self.signed.push(signed);
         // Only the model's decelerators' modes can differ (the rest keep their defaults).
+        let decelerators = self.dim / state::BODY_LEN - 1;
         let same = |m: &Discrete| {
             m.forebody == disc.forebody && m.decelerators[..decelerators] == disc.decelerators[..decelerators]
         };
@@ -115,13 +116,7 @@ pub(crate) struct Sample {
 
 /// The tracked figures of a row's state. Fails as the row's evaluation would (a body outside
 /// the atmosphere model), with the same error.
-pub(crate) fn sample(
-    model: &Model,
-    disc: &Discrete,
-    t: f64,
-    y: &[f64],
-    spare: &mut Snapshot,
-) -> Result<Sample, RunError> {
+pub(crate) fn sample(model: &Model, disc: &Discrete, t: f64, y: &[f64]) -> Result<Sample, RunError> {
     let in_air = |z: f64| (MIN_ALTITUDE..=MAX_ALTITUDE).contains(&model.air_altitude(z));
     let fore = Body::read(y, state::FOREBODY);
     let mut canopy = None;
@@ -145,7 +140,7 @@ pub(crate) fn sample(
     }
     if !all_in_air {
         // The evaluation says which body and where.
-        evaluate_into(model, disc, t, y, spare)?;
+        evaluate(model, disc, t, y)?;
     }
     let wind = model.wind_at(fore.position.z).0;
     let v_air: Vec3 = fore.attitude * (fore.velocity - wind);
