@@ -5,10 +5,10 @@
 //! Step control: Hairer's error norm `h·E5/√(n(E5 + 0.01·E3))` from the two estimates (E5,
 //! E3 the squared scaled sums), and his controller `h_new = h·clamp(0.9·err^(−1/8), 1/3, 6)`
 //! with no step increase right after a rejection and the initial step of
-//! [`Core::initial_step`] for order 8, with three changes (docs/model.md 10): a rejected
-//! step may shrink by 10 (not 3), a step grows only as far as the larger of its own and
-//! the previous step's estimate allows, and the ramp-up after init or a restart is not
-//! capped at 6 while the estimate asks for more.
+//! [`Core::initial_step`] for order 8 (also the first step after a restart on a new law),
+//! with three changes (docs/model.md 10): a rejected step may shrink by 10 (not 3), a step
+//! grows only as far as the larger of its own and the previous step's estimate allows, and
+//! the ramp-up after init or a restart is not capped at 6 while the estimate asks for more.
 
 // The published coefficients keep all their digits (the compiler rounds them).
 #![allow(clippy::excessive_precision)]
@@ -525,9 +525,12 @@ impl Stepper for Dop853 {
         self.err_prev = 0.0;
     }
 
+    /// The first step on the new law is Hairer's estimate for it, as at init, longer or
+    /// shorter than the step in use: that step was the old law's (after a slack event the
+    /// taut tether's 1e-3 s, where the slack law's estimate is 4e-2 s and its steps 0.5 s).
     fn new_law<S: OdeSystem>(&mut self, core: &mut Core, sys: &S) -> Result<(), IntegrateError<S::Error>> {
         let h = core.initial_step(sys, self.rtol, 8, &mut self.y_stage, &mut self.k[1])?;
-        self.h = self.h.min(h);
+        self.h = h;
         Ok(())
     }
 
@@ -722,22 +725,30 @@ mod tests {
     }
 
     #[test]
-    fn after_a_restart_the_step_grows_as_far_as_its_estimates_ask() {
-        // ω 300 → 1 at t = 1 (a tether going slack): the restart keeps the taut law's step;
-        // the new law's scale at rtol 1e-10 is about 0.35. Measured growth factors of the
-        // ramp-up: 6.8, 6.8, 13.8 (estimates near round-off); with Hairer's cap of 6 from the
-        // second step on, as before, 7.5, 6, 6. Bound: each of the first three grows by more
-        // than 6.
-        let (mut it, sys, first) = switch(300.0, 1.0, true);
-        let mut h = first.t - first.t_prev;
-        for _ in 0..3 {
-            let r = it.step(&sys, 20.0).unwrap();
-            let growth = (r.t - r.t_prev) / h;
-            h = r.t - r.t_prev;
-            eprintln!("ramp-up: step {h:.3e}, grown {growth:.2} times");
-            assert!(growth > 6.0, "growth {growth}");
-        }
-        assert_eq!(it.counters().rejected, 0);
+    fn after_a_restart_on_a_new_law_the_step_starts_from_its_estimate_and_grows_as_asked() {
+        // ω 300 → 1 at t = 1 (a tether going slack): the taut law's step in use, 5.3e-4, is
+        // 660 times short of the new law's scale at rtol 1e-10, 0.35. Measured: the first
+        // step is Hairer's estimate for the new law, 3.4e-3, the next ones 8.6e-2 (grown 25
+        // times, past Hairer's cap of 6) and 0.334: at the scale in 3 steps. Kept (the
+        // restart without `new_law`, as a new-law restart did before): 5.3e-4 grown 6.8,
+        // 6.8, 13.8 times (7.5, 6, 6 with Hairer's cap), the scale in 4 steps. Bounds: the
+        // first step at least twice the kept one, its growth more than 6, the scale (0.3)
+        // within 3 steps, no rejection.
+        let steps = |bound: bool| {
+            let (mut it, sys, first) = switch(300.0, 1.0, bound);
+            let mut h = vec![first.t - first.t_prev];
+            while *h.last().unwrap() < 0.3 && h.len() < 10 {
+                let r = it.step(&sys, 20.0).unwrap();
+                h.push(r.t - r.t_prev);
+            }
+            let shown: Vec<String> = h.iter().map(|x| format!("{x:.3e}")).collect();
+            eprintln!("new law {bound}: steps {shown:?}, {} rejected", it.counters().rejected);
+            (h, it.counters().rejected)
+        };
+        let (kept, _) = steps(false);
+        let (h, rejected) = steps(true);
+        assert!(h[0] >= 2.0 * kept[0] && h[1] > 6.0 * h[0], "{h:?} against {kept:?}");
+        assert!(h.len() <= 3 && rejected == 0, "{h:?}, {rejected} rejected");
     }
 
     #[test]

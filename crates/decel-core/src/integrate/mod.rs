@@ -525,8 +525,8 @@ impl Integrator {
     }
 
     /// After [`Integrator::restart`] where the system's law changed (a mode switched at
-    /// an event): keep the step size in use only as far as the initial-step estimate for
-    /// the new law allows (one more evaluation; DOP853 only, see docs/model.md 10).
+    /// an event): the next step is the initial-step estimate for the new law, not the old
+    /// law's step in use (one more evaluation; DOP853 only, see docs/model.md 10).
     pub fn new_law<S: OdeSystem>(&mut self, sys: &S) -> Result<(), IntegrateError<S::Error>> {
         with_stepper!(&mut self.stepping, s => s.new_law(&mut self.core, sys))
     }
