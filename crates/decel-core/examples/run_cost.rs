@@ -18,6 +18,10 @@
 //!
 //!     valgrind --tool=callgrind --callgrind-out-file=cg.out target/release/examples/run_cost callgrind sample
 //!     callgrind_annotate --inclusive=yes cg.out | grep -E 'run_once|derivatives'
+//!
+//! `run_cost fingerprint` prints, per case and row mode, a hash of everything a run
+//! produced but its wall time (summary, events, rows' times, states and angles, history),
+//! to check that a speed change left the results bit for bit.
 
 #[path = "../tests/common/mod.rs"]
 #[allow(dead_code)]
@@ -108,8 +112,35 @@ fn cases() -> Vec<(String, Model)> {
     out
 }
 
+/// A hash of everything a run produced but its wall time.
+fn fingerprint(r: &RunResult) -> u64 {
+    use std::hash::{Hash, Hasher};
+    let mut h = std::collections::hash_map::DefaultHasher::new();
+    let mut summary = r.summary.clone();
+    summary.wall_seconds = 0.0;
+    format!("{summary:?}{:?}", r.events).hash(&mut h);
+    for i in 0..r.rows.len() {
+        r.rows.t[i].to_bits().hash(&mut h);
+        r.rows.state(i).iter().chain(&r.rows.signed[i]).for_each(|v| v.to_bits().hash(&mut h));
+        format!("{:?}", r.rows.modes(i)).hash(&mut h);
+    }
+    r.history.columns.iter().flatten().for_each(|v| v.to_bits().hash(&mut h));
+    h.finish()
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().collect();
+    if args.get(1).map(String::as_str) == Some("fingerprint") {
+        for (name, model) in cases() {
+            let mut line = format!("{name:44}");
+            for rows in [Rows::Columns, Rows::Deferred, Rows::SummaryOnly] {
+                let r = run_once(&model, rows);
+                line += &format!(" {:5} {:016x}", r.summary.rhs_evaluations, fingerprint(&r));
+            }
+            println!("{line}");
+        }
+        return;
+    }
     if args.get(1).map(String::as_str) == Some("callgrind") {
         let only = args.get(2).expect("callgrind NAME");
         let (name, model) = cases().into_iter().find(|(n, _)| n.contains(only.as_str())).expect("a case of that name");

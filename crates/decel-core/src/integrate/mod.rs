@@ -624,6 +624,15 @@ fn check_finite<E>(t: f64, v: &[f64]) -> Result<(), IntegrateError<E>> {
 /// moves) and a bisection whenever an iteration fails to halve the bracket, so at most
 /// about 2·log2((t1 − t0)/tol) evaluations are needed even for nearly flat g.
 ///
+/// Zeros: a trial where g is exactly zero may lie anywhere on a plateau of zeros, whose
+/// first point is the answer. A guard computed from positions far from the origin rounds
+/// to zero over a plateau some hundred `tol` wide about its root (two-mass snatch: ~2e-13
+/// s, `tol` ~1e-15 s); bisecting to its start from the far end of the bracket took ~75
+/// evaluations. So from a new zero the search looks back at `tol`, 2·`tol`, 4·`tol`, …
+/// ([`back_off`]) for the old sign, and bisects the bracket that leaves: with g zero
+/// at its end a secant step would only creep by `tol/2`. A genuine plateau (g reaching
+/// zero and staying there) is found the same way, to its first zero within `tol`.
+///
 /// Degenerate inputs: `g0 == 0` returns `t0` (the sign has already changed); `g1` of the
 /// same (nonzero) sign as `g0` returns `t1` (there is nothing to locate).
 pub fn locate_root<F: FnMut(f64) -> f64>(mut g: F, t0: f64, g0: f64, t1: f64, g1: f64, tol: f64) -> f64 {
@@ -647,7 +656,7 @@ pub fn locate_root<F: FnMut(f64) -> f64>(mut g: F, t0: f64, g0: f64, t1: f64, g1
             return b;
         }
         let mid = a + 0.5 * w;
-        let mut x = if bisect { mid } else { b - gb * (w / (gb - ga)) };
+        let mut x = if bisect || gb == 0.0 { mid } else { b - gb * (w / (gb - ga)) };
         if !x.is_finite() {
             x = mid;
         }
@@ -667,6 +676,12 @@ pub fn locate_root<F: FnMut(f64) -> f64>(mut g: F, t0: f64, g0: f64, t1: f64, g1
             }
         }
         let gx = g(x);
+        if gx == 0.0 && gb != 0.0 && tol > 0.0 {
+            // The first zero met: look back for the plateau's start, then bisect.
+            (a, ga, b, gb) = back_off(&mut g, &is_new, (a, ga), x, tol);
+            (last_moved, bisect) = (0, true);
+            continue;
+        }
         if is_new(gx) {
             b = x;
             gb = gx;
@@ -686,6 +701,35 @@ pub fn locate_root<F: FnMut(f64) -> f64>(mut g: F, t0: f64, g0: f64, t1: f64, g1
         }
         bisect = b - a > 0.5 * w;
     }
+}
+
+/// Most look-backs of [`back_off`]: plateaus up to 2²⁰ `tol` wide (1e-9 s at t ≈ 1 s).
+const BACK_OFF_STEPS: u32 = 20;
+
+/// From a zero of g at `x` (the old sign at `a` < `x`), probes at `x − tol`, then back by
+/// twice the last distance each time, until one has the old sign or passes `a` (or
+/// [`BACK_OFF_STEPS`] were taken): the bracket (a, g(a), b, g(b)) that leaves, g(b) zero
+/// or of the new sign.
+fn back_off<F: FnMut(f64) -> f64>(
+    g: &mut F,
+    is_new: &impl Fn(f64) -> bool,
+    (a, ga): (f64, f64),
+    x: f64,
+    tol: f64,
+) -> (f64, f64, f64, f64) {
+    let (mut b, mut gb, mut d) = (x, 0.0, tol);
+    for _ in 0..BACK_OFF_STEPS {
+        let p = b - d;
+        if !(p > a) {
+            break;
+        }
+        let gp = g(p);
+        if !is_new(gp) {
+            return (p, gp, b, gb);
+        }
+        (b, gb, d) = (p, gp, 2.0 * d);
+    }
+    (a, ga, b, gb)
 }
 
 #[cfg(test)]
@@ -1044,6 +1088,26 @@ mod tests {
         let t = locate_root(counted(g, &n), 0.0, g(0.0), 1.0, g(1.0), tol);
         assert!(t >= 0.6 - 1e-16 && t <= 0.6 + tol, "{t}");
         assert!(n.get() <= 2 * 34 + 2, "{} evaluations", n.get());
+    }
+
+    #[test]
+    fn locate_root_on_a_rounding_plateau_finds_its_first_zero_in_few_evaluations() {
+        // A guard from positions 10 km up moving at 10 m/s: 10⁴ + 10t rounds in steps of
+        // 1.8e-12 m, so g is exactly zero over ~1.8e-13 s about its root (200 tol at
+        // t ≈ 0.5 s, tol = 4 ulp as the run locates events), as on the two-mass snatch.
+        let n = Cell::new(0);
+        let tol = 4.0 * f64::EPSILON;
+        let at_root = 1e4 + 10.0 * 0.5;
+        let g = |t: f64| at_root - (1e4 + 10.0 * t);
+        for (t0, t1) in [(0.4999, 0.5003), (0.49, 0.5000001), (0.5 - 1e-13, 0.51)] {
+            n.set(0);
+            let t = locate_root(counted(g, &n), t0, g(t0), t1, g(t1), tol);
+            // The first zero, to within tol: zero there, the old sign tol before.
+            assert!(g(t) == 0.0 && g(t - tol) > 0.0, "[{t0}, {t1}]: {t}");
+            // Measured 14, 14, 15 evaluations (67 on the first bracket bisecting to the
+            // plateau's start from the bracket's end). Bound 30: the look-back must work.
+            assert!(n.get() <= 30, "[{t0}, {t1}]: {} evaluations", n.get());
+        }
     }
 
     #[test]

@@ -263,11 +263,13 @@ pub const TENSION_TOTAL_DOC: &str = "magnitude of the vector sum of the tether f
 impl Layout {
     pub fn new(model: &Model) -> Layout {
         let n = model.decelerators.len();
+        // At most the catalogue per decelerator and tension_total (no regrowth).
+        let room = COLUMNS.len() * n.max(1) + 1;
         let mut layout = Layout {
-            names: vec![],
-            dimensions: vec![],
-            docs: vec![],
-            sources: vec![],
+            names: Vec::with_capacity(room),
+            dimensions: Vec::with_capacity(room),
+            docs: Vec::with_capacity(room),
+            sources: Vec::with_capacity(room),
             mirror: model.forebody.aero.mirror,
             rows: vec![vec![0.0; COLUMNS.len()]; n.max(1)],
             identity: n == 1,

@@ -402,10 +402,10 @@ impl<'a> Run<'a> {
         for (k, gk) in g[..n].iter_mut().enumerate() {
             let mode = &disc.decelerators[k];
             *gk = match mode.lifecycle {
-                Lifecycle::Attached => {
-                    let e = probe.map_or_else(|| dynamics::tether_only(model, disc, t, y, k), |p| p.tethers[k]);
-                    tether_guard(mode.tether, &e, &model.decelerators[k].spring)
-                }
+                Lifecycle::Attached => match probe {
+                    Some(p) => tether_guard(mode.tether, &p.tethers[k], &model.decelerators[k].spring),
+                    None => tether_guard(mode.tether, &dynamics::tether_only(model, disc, t, y, k), &model.decelerators[k].spring),
+                },
                 Lifecycle::Deploying => -dynamics::tether_only(model, disc, t, y, k).elongation,
                 Lifecycle::Stowed | Lifecycle::Released | Lifecycle::Free => 1.0,
             };
@@ -527,8 +527,12 @@ impl<'a> Run<'a> {
             if let Some(p) = self.progress {
                 p.store(tb.to_bits(), Ordering::Relaxed);
             }
-            let probe = self.end_probe()?;
-            Self::event_functions(model, &self.sys.disc, &self.slots, Some(&probe), tb, self.integ.y(), &mut g_new);
+            self.settle_probe()?;
+            let (alpha, clamped) = {
+                let probe = self.sys.probe.borrow();
+                Self::event_functions(model, &self.sys.disc, &self.slots, Some(&probe), tb, self.integ.y(), &mut g_new);
+                (probe.alpha, probe.clamped)
+            };
             if let Some((i, te)) = self.earliest_crossing(ta, tb, &g_new)? {
                 same_instant = if te <= last_event + 1e-12 * (1.0 + last_event.abs()) { same_instant + 1 } else { 0 };
                 last_event = last_event.max(te);
@@ -560,12 +564,12 @@ impl<'a> Run<'a> {
                 }
                 continue;
             }
-            let ends = self.edges_at(&probe);
+            let ends = self.end_edges()?;
             self.track_peak_tension(ta, tb, Some(&ends))?;
             self.edges = ends;
             self.g.copy_from_slice(&g_new);
             self.outputs_until(tb)?;
-            self.tracker.observe_step(tb, self.integ.y(), probe.alpha, probe.clamped);
+            self.tracker.observe_step(tb, self.integ.y(), alpha, clamped);
             self.track_energy();
             self.renormalise()?;
             if tb >= t_limit {
@@ -802,21 +806,22 @@ impl<'a> Run<'a> {
         Ok(())
     }
 
-    /// The probe of the integrator's current point: the one its last evaluation left when
-    /// that was there (the last stage of an accepted step, a restart), else taken anew.
-    fn end_probe(&mut self) -> Result<Probe, RunError> {
+    /// Leave the probe of the integrator's current point in the system's: the one its last
+    /// evaluation left when that was there (the last stage of an accepted step, a restart),
+    /// else taken anew. It is read in place (it holds every tether's evaluation, kilobytes).
+    fn settle_probe(&mut self) -> Result<(), RunError> {
         let (t, y) = (self.integ.t(), self.integ.y());
-        let p = *self.sys.probe.borrow();
-        if p.is_at(t, y) {
-            return Ok(p);
+        let mut p = self.sys.probe.borrow_mut();
+        if !p.is_at(t, y) {
+            dynamics::derivative_probed(self.model, &self.sys.disc, t, y, &mut self.dy, &mut p)?;
         }
-        let mut p = Probe::default();
-        dynamics::derivative_probed(self.model, &self.sys.disc, t, y, &mut self.dy, &mut p)?;
-        Ok(p)
+        Ok(())
     }
 
     /// Each tether's tension and its rate at the current point, from its probe.
-    fn edges_at(&self, probe: &Probe) -> [(f64, f64); state::MAX_DECELERATORS] {
+    fn end_edges(&mut self) -> Result<[(f64, f64); state::MAX_DECELERATORS], RunError> {
+        self.settle_probe()?;
+        let probe = self.sys.probe.borrow();
         let mut out = [(0.0, 0.0); state::MAX_DECELERATORS];
         let (t, y) = (self.integ.t(), self.integ.y());
         for (k, o) in out.iter_mut().enumerate().take(self.model.decelerators.len()) {
@@ -824,13 +829,12 @@ impl<'a> Run<'a> {
             let rate = dynamics::tension_rate(self.model, &self.sys.disc, k, t, y, self.integ.dydt(), e);
             *o = (e.tension, rate);
         }
-        out
+        Ok(out)
     }
 
     /// After an init or restart: the tension edges at the new point.
     fn refresh_edges(&mut self) -> Result<(), RunError> {
-        let probe = self.end_probe()?;
-        self.edges = self.edges_at(&probe);
+        self.edges = self.end_edges()?;
         Ok(())
     }
 
