@@ -104,9 +104,20 @@ fn gravity_at(model: &Model, z: f64) -> f64 {
     }
 }
 
-#[inline]
+#[inline(always)]
 fn air_at(model: &Model, z: f64, t: f64, who: &str) -> Result<AirState, RunError> {
-    us1962(model.air_altitude(z)).ok_or_else(|| RunError::OutOfDomain {
+    match us1962(model.air_altitude(z)) {
+        Some(air) => Ok(air),
+        None => Err(outside_atmosphere(z, t, who)),
+    }
+}
+
+/// The error of a body outside the atmosphere model: out of line, so the derivative's
+/// hot path carries none of its formatting.
+#[cold]
+#[inline(never)]
+fn outside_atmosphere(z: f64, t: f64, who: &str) -> RunError {
+    RunError::OutOfDomain {
         t,
         what: format!("the {who} is at altitude {{z:.1}}, outside the atmosphere model ({{low:.0}} to {{high:.0}})"),
         values: vec![
@@ -114,7 +125,7 @@ fn air_at(model: &Model, z: f64, t: f64, who: &str) -> Result<AirState, RunError
             Quantity::new("low", MIN_ALTITUDE, Dimension::Length),
             Quantity::new("high", MAX_ALTITUDE, Dimension::Length),
         ],
-    })
+    }
 }
 
 /// The tether geometry and tension of a decelerator in tether mode `mode` on a forebody
@@ -184,8 +195,9 @@ pub fn pack_tether(d: &DeceleratorModel, restraint_force: f64, fore: &Body, pack
 /// Evaluate the decelerators (handing each to `each`) and then the forebody, which
 /// carries the sum of their tether loads. Shared by [`evaluate`] (`full`) and
 /// [`derivative`], which has no use for what only the outputs read (the roll angle
-/// when no coefficient depends on it).
-#[inline]
+/// when no coefficient depends on it). Inlined into both, so the derivative builds no
+/// [`ForebodyEval`] to copy out and the fields it does not read are never stored.
+#[inline(always)]
 fn evaluate_with(
     model: &Model,
     disc: &Discrete,
@@ -378,6 +390,10 @@ fn decelerator_eval(
     let (wind, wind_gradient) = model.wind_at(z);
     let v_r = cp * (dec.velocity - wind);
     let added_mass = added_mass(model, d, &geometry, &air, z, dec.velocity.z);
+    // The loads before the tether: their atan2 then leaves fewer values live across its call.
+    // A cluster's drag efficiency scales the aerodynamic drag area, not the geometry.
+    let drag_area = area.area * d.drag_efficiency;
+    let loads = decelerator_loads(&d.aero, &v_r, air.density, air.speed_of_sound, drag_area, d.nominal_diameter);
     let m_p = d.mass();
     let mut tether = tether_eval(
         d,
@@ -391,9 +407,6 @@ fn decelerator_eval(
     if disc.decelerators[k].lifecycle == Lifecycle::Free {
         tether.tension = 0.0;
     }
-    // A cluster's drag efficiency scales the aerodynamic drag area, not the geometry.
-    let drag_area = area.area * d.drag_efficiency;
-    let loads = decelerator_loads(&d.aero, &v_r, air.density, air.speed_of_sound, drag_area, d.nominal_diameter);
     let w = dec.rates;
     let f_tether = cp * (tether.tension * tether.direction);
     let mut f_body = cp * Vec3::new(0.0, 0.0, -m_p * gravity_at(model, z));

@@ -177,7 +177,7 @@ impl SeriesSpring {
 
     /// δ = offset + compliance·P on a segment pair: line strain e_l + s_l (P/ls − lo_l),
     /// tether strain e_t + s_t (P/NT − lo_t).
-    #[inline]
+    #[inline(always)]
     fn segment_line(&self, line: usize, tether: usize, cos_sigma: f64) -> (f64, f64) {
         let (ls, ll) = (self.line_load_scale(cos_sigma), self.line_strain_length(cos_sigma));
         let (lo_l, _, e_l, s_l) = self.lines.segment(line);
