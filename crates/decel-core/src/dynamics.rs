@@ -208,15 +208,17 @@ fn evaluate_with(
 ) -> Result<ForebodyEval, RunError> {
     let fore = Body::read(y, state::FOREBODY);
     let cg = disc.forebody.cg_offset;
-    let mut contact = [Vec3::zeros(); MAX_DECELERATORS];
-    if model.clusters > 0 {
-        contact_forces(model, disc, t, y, &mut contact);
-    }
+    // Contact forces only in a cluster (no array to clear otherwise).
+    let contact = (model.clusters > 0).then(|| {
+        let mut c = [Vec3::zeros(); MAX_DECELERATORS];
+        contact_forces(model, disc, t, y, &mut c);
+        c
+    });
     let mut tether_force = Vec3::zeros();
     let mut tether_moment_cg = Vec3::zeros();
     for (k, d) in model.decelerators.iter().enumerate() {
         let e = match disc.decelerators[k].lifecycle {
-            Lifecycle::Attached | Lifecycle::Free => decelerator_eval(model, d, disc, t, y, &fore, k, &contact[k])?,
+            Lifecycle::Attached | Lifecycle::Free => decelerator_eval(model, d, disc, t, y, &fore, k, contact.as_ref().map(|c| &c[k]))?,
             Lifecycle::Deploying => pack_eval(model, d, disc, t, y, &fore, k)?,
             Lifecycle::Stowed | Lifecycle::Released => DeceleratorEval::default(),
         };
@@ -379,18 +381,19 @@ fn decelerator_eval(
     y: &[f64],
     fore: &Body,
     k: usize,
-    contact: &Vec3,
+    contact: Option<&Vec3>,
 ) -> Result<DeceleratorEval, RunError> {
-    let dec = Body::read(y, state::decelerator(k));
-    let cp = &dec.attitude;
+    // The calls into libm first (the atmosphere's ln and exp, the added mass's, the loads'
+    // atan2), before the attitude and the tether: fewer computed values live across them.
+    let z = y[state::decelerator(k) + state::POSITION + 2];
+    let air = air_at(model, z, t, "decelerator")?;
     let area = disc.area(d, k, t);
     let geometry = d.geometry(area);
-    let z = dec.position.z;
-    let air = air_at(model, z, t, "decelerator")?;
+    let dec = Body::read(y, state::decelerator(k));
+    let cp = &dec.attitude;
+    let added_mass = added_mass(model, d, &geometry, &air, z, dec.velocity.z);
     let (wind, wind_gradient) = model.wind_at(z);
     let v_r = cp * (dec.velocity - wind);
-    let added_mass = added_mass(model, d, &geometry, &air, z, dec.velocity.z);
-    // The loads before the tether: their atan2 then leaves fewer values live across its call.
     // A cluster's drag efficiency scales the aerodynamic drag area, not the geometry.
     let drag_area = area.area * d.drag_efficiency;
     let loads = decelerator_loads(&d.aero, &v_r, air.density, air.speed_of_sound, drag_area, d.nominal_diameter);
@@ -410,7 +413,7 @@ fn decelerator_eval(
     let w = dec.rates;
     let f_tether = cp * (tether.tension * tether.direction);
     let mut f_body = cp * Vec3::new(0.0, 0.0, -m_p * gravity_at(model, z));
-    if model.clusters > 0 {
+    if let Some(contact) = contact {
         // Contact acts at Op, along the line of centres: no moment.
         f_body += cp * contact;
     }
