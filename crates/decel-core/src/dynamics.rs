@@ -104,9 +104,20 @@ fn gravity_at(model: &Model, z: f64) -> f64 {
     }
 }
 
-#[inline]
+#[inline(always)]
 fn air_at(model: &Model, z: f64, t: f64, who: &str) -> Result<AirState, RunError> {
-    us1962(model.air_altitude(z)).ok_or_else(|| RunError::OutOfDomain {
+    match us1962(model.air_altitude(z)) {
+        Some(air) => Ok(air),
+        None => Err(outside_atmosphere(z, t, who)),
+    }
+}
+
+/// The error of a body outside the atmosphere model: out of line, so the derivative's
+/// hot path carries none of its formatting.
+#[cold]
+#[inline(never)]
+fn outside_atmosphere(z: f64, t: f64, who: &str) -> RunError {
+    RunError::OutOfDomain {
         t,
         what: format!("the {who} is at altitude {{z:.1}}, outside the atmosphere model ({{low:.0}} to {{high:.0}})"),
         values: vec![
@@ -114,7 +125,7 @@ fn air_at(model: &Model, z: f64, t: f64, who: &str) -> Result<AirState, RunError
             Quantity::new("low", MIN_ALTITUDE, Dimension::Length),
             Quantity::new("high", MAX_ALTITUDE, Dimension::Length),
         ],
-    })
+    }
 }
 
 /// The tether geometry and tension of a decelerator in tether mode `mode` on a forebody
@@ -184,8 +195,9 @@ pub fn pack_tether(d: &DeceleratorModel, restraint_force: f64, fore: &Body, pack
 /// Evaluate the decelerators (handing each to `each`) and then the forebody, which
 /// carries the sum of their tether loads. Shared by [`evaluate`] (`full`) and
 /// [`derivative`], which has no use for what only the outputs read (the roll angle
-/// when no coefficient depends on it).
-#[inline]
+/// when no coefficient depends on it). Inlined into both, so the derivative builds no
+/// [`ForebodyEval`] to copy out and the fields it does not read are never stored.
+#[inline(always)]
 fn evaluate_with(
     model: &Model,
     disc: &Discrete,
@@ -196,15 +208,17 @@ fn evaluate_with(
 ) -> Result<ForebodyEval, RunError> {
     let fore = Body::read(y, state::FOREBODY);
     let cg = disc.forebody.cg_offset;
-    let mut contact = [Vec3::zeros(); MAX_DECELERATORS];
-    if model.clusters > 0 {
-        contact_forces(model, disc, t, y, &mut contact);
-    }
+    // Contact forces only in a cluster (no array to clear otherwise).
+    let contact = (model.clusters > 0).then(|| {
+        let mut c = [Vec3::zeros(); MAX_DECELERATORS];
+        contact_forces(model, disc, t, y, &mut c);
+        c
+    });
     let mut tether_force = Vec3::zeros();
     let mut tether_moment_cg = Vec3::zeros();
     for (k, d) in model.decelerators.iter().enumerate() {
         let e = match disc.decelerators[k].lifecycle {
-            Lifecycle::Attached | Lifecycle::Free => decelerator_eval(model, d, disc, t, y, &fore, k, &contact[k])?,
+            Lifecycle::Attached | Lifecycle::Free => decelerator_eval(model, d, disc, t, y, &fore, k, contact.as_ref().map(|c| &c[k]))?,
             Lifecycle::Deploying => pack_eval(model, d, disc, t, y, &fore, k)?,
             Lifecycle::Stowed | Lifecycle::Released => DeceleratorEval::default(),
         };
@@ -367,17 +381,22 @@ fn decelerator_eval(
     y: &[f64],
     fore: &Body,
     k: usize,
-    contact: &Vec3,
+    contact: Option<&Vec3>,
 ) -> Result<DeceleratorEval, RunError> {
-    let dec = Body::read(y, state::decelerator(k));
-    let cp = &dec.attitude;
+    // The calls into libm first (the atmosphere's ln and exp, the added mass's, the loads'
+    // atan2), before the attitude and the tether: fewer computed values live across them.
+    let z = y[state::decelerator(k) + state::POSITION + 2];
+    let air = air_at(model, z, t, "decelerator")?;
     let area = disc.area(d, k, t);
     let geometry = d.geometry(area);
-    let z = dec.position.z;
-    let air = air_at(model, z, t, "decelerator")?;
+    let dec = Body::read(y, state::decelerator(k));
+    let cp = &dec.attitude;
+    let added_mass = added_mass(model, d, &geometry, &air, z, dec.velocity.z);
     let (wind, wind_gradient) = model.wind_at(z);
     let v_r = cp * (dec.velocity - wind);
-    let added_mass = added_mass(model, d, &geometry, &air, z, dec.velocity.z);
+    // A cluster's drag efficiency scales the aerodynamic drag area, not the geometry.
+    let drag_area = area.area * d.drag_efficiency;
+    let loads = decelerator_loads(&d.aero, &v_r, air.density, air.speed_of_sound, drag_area, d.nominal_diameter);
     let m_p = d.mass();
     let mut tether = tether_eval(
         d,
@@ -391,13 +410,10 @@ fn decelerator_eval(
     if disc.decelerators[k].lifecycle == Lifecycle::Free {
         tether.tension = 0.0;
     }
-    // A cluster's drag efficiency scales the aerodynamic drag area, not the geometry.
-    let drag_area = area.area * d.drag_efficiency;
-    let loads = decelerator_loads(&d.aero, &v_r, air.density, air.speed_of_sound, drag_area, d.nominal_diameter);
     let w = dec.rates;
     let f_tether = cp * (tether.tension * tether.direction);
     let mut f_body = cp * Vec3::new(0.0, 0.0, -m_p * gravity_at(model, z));
-    if model.clusters > 0 {
+    if let Some(contact) = contact {
         // Contact acts at Op, along the line of centres: no moment.
         f_body += cp * contact;
     }
