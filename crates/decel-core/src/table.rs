@@ -209,12 +209,12 @@ impl Grid {
         if x >= p[n - 1] {
             return Loc { i: n - 2, frac: 1.0, clamped: x > p[n - 1] };
         }
-        if x.is_nan() {
-            return Loc { i: 0, frac: f64::NAN, clamped: false };
-        }
         // p[0] < x < p[n-1]: the interval is the last i with p[i] ≤ x, at or after the
         // bucket's start, and before n − 1 (p[n-1] > x ends the scan).
         // (As u32: the bucket is below MAX_BUCKETS + 1, and a 32-bit conversion is cheaper.)
+        // A NaN x passed both tests above and lands here without a test of its own: it
+        // converts to bucket 0, whose start is interval 0, the scan stops at once
+        // (p[1] ≤ NaN is false) and the fraction is NaN: Loc { i: 0, frac: NaN }.
         let b = ((x - p[0]) * self.inv_width) as u32 as usize;
         let mut i = self.start[b.min(self.start.len() - 1)] as usize;
         while p[i + 1] <= x {
@@ -400,11 +400,11 @@ impl Table2 {
         Corners2 { base: l0.i * n1 + l1.i, n1, len: self.values.len(), steps: self.steps, f0: l0.frac, f1: l1.frac }
     }
 
-    /// [`Table2::eval_loc`] bit for bit at corners from a table on the same grids (checked:
-    /// the same row length and number of values).
+    /// [`Table2::eval_loc`] bit for bit at corners from a table on the same grids (checked in
+    /// debug builds: the same row length and number of values; every index is checked always).
     #[inline(always)]
     pub fn eval_corners(&self, c: &Corners2) -> f64 {
-        assert!(c.n1 == self.g1.len() && c.len == self.values.len(), "corners of a table on other grids");
+        debug_assert!(c.n1 == self.g1.len() && c.len == self.values.len(), "corners of a table on other grids");
         let [s0, s1] = c.steps;
         let v = &self.values;
         let lo = lerp(v[c.base], v[c.base + s1], c.f1);
@@ -751,8 +751,11 @@ mod tests {
         assert_eq!((l.i, l.frac, l.clamped), (0, 0.0, true));
         let l = g.locate(1e9);
         assert_eq!((l.i, l.frac, l.clamped), (2, 1.0, true));
-        let l = g.locate(f64::NAN);
-        assert!(l.frac.is_nan() && !l.clamped);
+        // NaN: interval 0, a NaN fraction, no clamp, on a bucketed grid and a two-point one.
+        for g in [g, grid(&[0.0, 1.0])] {
+            let l = g.locate(f64::NAN);
+            assert!(l.i == 0 && l.frac.is_nan() && !l.clamped);
+        }
         // One point: no dependence, never clamped.
         let one = grid(&[5.0]);
         for x in [-1e9, 5.0, 1e9] {

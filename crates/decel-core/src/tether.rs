@@ -22,16 +22,23 @@
 pub struct StrainTable {
     load: Vec<f64>,
     strain: Vec<f64>,
-    /// Each segment's compliance dε/dP, computed once.
-    slope: Vec<f64>,
+    /// Each segment as [`StrainTable::segment`] gives it (its compliance dε/dP computed
+    /// once), in one array: one bounds check per read.
+    segments: Vec<(f64, f64, f64, f64)>,
 }
 
 impl StrainTable {
     /// The case validation guarantees ≥ 2 points from (0, 0), both increasing strictly.
     pub fn new(load: Vec<f64>, strain: Vec<f64>) -> Self {
         debug_assert!(load.len() >= 2 && load.len() == strain.len());
-        let slope = load.windows(2).zip(strain.windows(2)).map(|(p, e)| (e[1] - e[0]) / (p[1] - p[0])).collect();
-        StrainTable { load, strain, slope }
+        let n = load.len();
+        let segments = (0..n - 1)
+            .map(|i| {
+                let slope = (strain[i + 1] - strain[i]) / (load[i + 1] - load[i]);
+                (load[i], if i + 2 == n { f64::INFINITY } else { load[i + 1] }, strain[i], slope)
+            })
+            .collect();
+        StrainTable { load, strain, segments }
     }
 
     /// Strain at a load, the last segment extended beyond the table.
@@ -55,7 +62,7 @@ impl StrainTable {
     }
 
     fn slopes(&self) -> impl Iterator<Item = f64> + '_ {
-        self.slope.iter().copied()
+        self.segments.iter().map(|s| s.3)
     }
 
     pub fn loads(&self) -> &[f64] {
@@ -66,9 +73,7 @@ impl StrainTable {
     /// its lower end and its compliance dε/dP.
     #[inline]
     fn segment(&self, i: usize) -> (f64, f64, f64, f64) {
-        let n = self.load.len();
-        let (p0, p1) = (self.load[i], self.load[i + 1]);
-        (p0, if i + 2 == n { f64::INFINITY } else { p1 }, self.strain[i], self.slope[i])
+        self.segments[i]
     }
 }
 
