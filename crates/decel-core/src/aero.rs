@@ -139,7 +139,7 @@ impl ForebodyAero {
 
     /// Look up every coefficient at Mach `mach`, total angle of attack `alpha` and
     /// aerodynamic roll angle `roll` (−π…π), applying the mirror symmetry.
-    #[inline]
+    #[inline(always)]
     pub fn coefficients(&self, mach: f64, alpha: f64, roll: f64) -> ForebodyCoefficients {
         let (roll_lookup, sign) = if self.mirror && roll < 0.0 { (-roll, -1.0) } else { (roll, 1.0) };
         let sc = self.shortcuts;
@@ -306,7 +306,7 @@ pub struct DeceleratorLoads {
 }
 
 /// Decelerator loads at air-relative velocity `v` in P, drag area `sp`, reference length `dp`.
-#[inline]
+#[inline(always)]
 pub fn decelerator_loads(aero: &DeceleratorAero, v: &Vec3, rho: f64, a: f64, sp: f64, dp: f64) -> DeceleratorLoads {
     let speed = v.norm();
     if speed == 0.0 {

@@ -130,7 +130,7 @@ fn outside_atmosphere(z: f64, t: f64, who: &str) -> RunError {
 
 /// The tether geometry and tension of a decelerator in tether mode `mode` on a forebody
 /// of mass `forebody_mass`.
-#[inline]
+#[inline(always)]
 pub fn tether_eval(
     d: &DeceleratorModel,
     forebody_mass: f64,
@@ -455,7 +455,7 @@ fn decelerator_eval(
 }
 
 /// Added mass and its rate (growth of the canopy and change of density along the path).
-#[inline]
+#[inline(always)]
 fn added_mass(model: &Model, d: &DeceleratorModel, g: &CanopyGeometry, air: &AirState, z: f64, vz: f64) -> AddedMass {
     let Some(laws) = &d.added_mass else {
         return AddedMass::default();
