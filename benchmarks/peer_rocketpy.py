@@ -11,8 +11,13 @@ script with that environment's Python and decel importable (decel needs only its
 
     python -m venv /tmp/rocketpy-venv
     /tmp/rocketpy-venv/bin/pip install "rocketpy==1.13.*"
-    /tmp/rocketpy-venv/bin/pip install -e . --no-deps   # or: PYTHONPATH=python (with the built _core)
+    /tmp/rocketpy-venv/bin/pip install -e .   # decel and its own dependencies (pandas, ...)
     /tmp/rocketpy-venv/bin/python benchmarks/peer_rocketpy.py
+
+or, with decel's extension built in python/decel (`pip install -e .` in decel's own
+environment) and its dependencies installed in RocketPy's:
+
+    PYTHONPATH=python /tmp/rocketpy-venv/bin/python benchmarks/peer_rocketpy.py
 
 The same gravity and atmosphere: RocketPy is given decel's gravity law
 g(h) = g0·(R/(R + h))² (g0 = 9.80665 m/s², R = the report's Earth radius) as a function,
@@ -25,13 +30,16 @@ below 0.1 %, which the script checks).
 
 Figures only: the median wall time of each call from Python (decel's with its history
 kept, its history read as a pandas frame, and summary-only as a study runs it), how much
-of decel's is the core's
-run and how much the Python call path around it, the speed-up and the two times to the
-floor."""
+of decel's is the core's run and how much the Python call path around it, the speed-up
+and the two times to the floor. Every call, decel's and RocketPy's, runs with stdout
+redirected to a buffer: RocketPy prints a line per flight, and what printing costs on a
+terminal is not its integration's."""
 
 from __future__ import annotations
 
 import argparse
+import contextlib
+import io
 import json
 import statistics
 import time
@@ -105,9 +113,13 @@ def rocketpy_flight(profile):
 
 
 def timed(fn) -> tuple[float, object]:
-    t0 = time.perf_counter()
-    out = fn()
-    return time.perf_counter() - t0, out
+    """The wall time of one call, its stdout going to a buffer (not timed: made before)."""
+    sink = io.StringIO()
+    with contextlib.redirect_stdout(sink):
+        t0 = time.perf_counter()
+        out = fn()
+        wall = time.perf_counter() - t0
+    return wall, out
 
 
 def main() -> None:

@@ -6,9 +6,11 @@
 //!     cargo run --release --example peer_cost [runs]
 //!
 //! Instruction counts (independent of the machine's load): `peer_cost callgrind KIND
-//! [summary]` runs the case once with integrator KIND (auto, implicit, adaptive, dop853):
+//! [deferred|summary]` runs the case once with integrator KIND (auto, implicit, adaptive,
+//! dop853), its history computed, deferred (the rows' states kept, as Python's
+//! `decel.simulate` runs it) or summary only:
 //!
-//!     valgrind --tool=callgrind --callgrind-out-file=cg.out target/release/examples/peer_cost callgrind auto summary
+//!     valgrind --tool=callgrind --callgrind-out-file=cg.out target/release/examples/peer_cost callgrind auto deferred
 //!     callgrind_annotate --inclusive=yes cg.out | head -40
 
 use decel_core::case::{Case, IntegratorKind};
@@ -31,15 +33,16 @@ fn model(kind: &str) -> Model {
 }
 
 #[inline(never)]
-fn run_once(model: &Model, summary_only: bool) -> RunResult {
-    simulate_with(black_box(model), &Options { summary_only, ..Default::default() })
+fn run_once(model: &Model, summary_only: bool, defer_columns: bool) -> RunResult {
+    simulate_with(black_box(model), &Options { summary_only, defer_columns, ..Default::default() })
 }
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     if args.get(1).map(String::as_str) == Some("callgrind") {
         let kind = args.get(2).map(String::as_str).unwrap_or("auto");
-        let r = run_once(&model(kind), args.get(3).map(String::as_str) == Some("summary"));
+        let rows = args.get(3).map(String::as_str);
+        let r = run_once(&model(kind), rows == Some("summary"), rows == Some("deferred"));
         let s = &r.summary;
         println!(
             "{kind}: {} steps ({} implicit), {} rhs, {} Jacobians",
@@ -56,7 +59,7 @@ fn main() {
             let mut best = f64::INFINITY;
             let mut last = None;
             for _ in 0..runs {
-                let r = run_once(&m, summary_only);
+                let r = run_once(&m, summary_only, false);
                 best = best.min(r.summary.wall_seconds);
                 last = Some(r);
             }

@@ -301,9 +301,7 @@ impl Implicit {
                 return Newton::Failed;
             }
             for (s, &t_s) in ts.iter().enumerate() {
-                for i in 0..n {
-                    self.y_stage[i] = core.y[i] + self.z[s][i];
-                }
+                add(&mut self.y_stage, &core.y, &self.z[s]);
                 if let Err(e) = eval(sys, &mut core.counters, t_s, &self.y_stage, &mut self.fz[s]) {
                     return Newton::SystemFailed(e);
                 }
@@ -313,23 +311,13 @@ impl Implicit {
             }
             newt += 1;
             // Right-hand sides of the decoupled systems, into z (reused as scratch).
-            for i in 0..n {
-                let a = [self.fz[0][i], self.fz[1][i], self.fz[2][i]];
-                let ta = |r: usize| TI[r][0] * a[0] + TI[r][1] * a[1] + TI[r][2] * a[2];
-                let (w1, w2, w3) = (self.w[0][i], self.w[1][i], self.w[2][i]);
-                self.z[0][i] = ta(0) - fac1 * w1;
-                self.z[1][i] = ta(1) - alphn * w2 + betan * w3;
-                self.z[2][i] = ta(2) - betan * w2 - alphn * w3;
-            }
             let [z1, z2, z3] = &mut self.z;
+            let [f1, f2, f3] = &self.fz;
+            let [w1, w2, w3] = &self.w;
+            newton_rhs([z1, z2, z3], [f1, f2, f3], [w1, w2, w3], [fac1, alphn, betan]);
             self.lin.solve_real(z1);
             self.lin.solve_complex(z2, z3);
-            let mut dyno = 0.0;
-            for i in 0..n {
-                let s = self.scal[i];
-                dyno += (self.z[0][i] / s).powi(2) + (self.z[1][i] / s).powi(2) + (self.z[2][i] / s).powi(2);
-            }
-            let dyno = (dyno / (3 * n) as f64).sqrt();
+            let dyno = (squares_scaled([z1, z2, z3], &self.scal) / (3 * n) as f64).sqrt();
             if !dyno.is_finite() {
                 return Newton::Failed;
             }
@@ -349,15 +337,9 @@ impl Implicit {
                 }
             }
             dynold = dyno.max(UROUND);
-            for i in 0..n {
-                for s in 0..3 {
-                    self.w[s][i] += self.z[s][i];
-                }
-                let w = [self.w[0][i], self.w[1][i], self.w[2][i]];
-                for (s, z) in self.z.iter_mut().enumerate() {
-                    z[i] = T[s][0] * w[0] + T[s][1] * w[1] + T[s][2] * w[2];
-                }
-            }
+            let [z1, z2, z3] = &mut self.z;
+            let [w1, w2, w3] = &mut self.w;
+            newton_update([z1, z2, z3], [w1, w2, w3]);
             if self.faccon * dyno <= self.fnewt {
                 return Newton::Converged { iterations: newt };
             }
@@ -572,6 +554,61 @@ impl Stepper for Implicit {
 
     fn h_next(&self) -> f64 {
         self.h
+    }
+}
+
+/// `out = y + z`.
+fn add(out: &mut [f64], y: &[f64], z: &[f64]) {
+    for ((o, y), z) in out.iter_mut().zip(y).zip(z) {
+        *o = y + z;
+    }
+}
+
+/// The Newton right-hand sides of the decoupled systems, into `z`: TI·F(Z) minus
+/// (γ/h)·W₁ for the real one and the complex eigenvalue's (α + iβ)/h times W₂ + iW₃.
+/// Separate slices of one length, so the loop has no bounds checks and vectorises.
+#[inline(never)]
+fn newton_rhs(z: [&mut [f64]; 3], f: [&[f64]; 3], w: [&[f64]; 3], [fac1, alphn, betan]: [f64; 3]) {
+    let [z1, z2, z3] = z;
+    let n = z1.len();
+    assert!(z2.len() == n && z3.len() == n && f.iter().chain(&w).all(|v| v.len() == n));
+    for i in 0..n {
+        let a = [f[0][i], f[1][i], f[2][i]];
+        let ta = |r: usize| TI[r][0] * a[0] + TI[r][1] * a[1] + TI[r][2] * a[2];
+        let (w1, w2, w3) = (w[0][i], w[1][i], w[2][i]);
+        z1[i] = ta(0) - fac1 * w1;
+        z2[i] = ta(1) - alphn * w2 + betan * w3;
+        z3[i] = ta(2) - betan * w2 - alphn * w3;
+    }
+}
+
+/// Σᵢ Σₛ (zₛᵢ/scalᵢ)², summed in component order.
+fn squares_scaled(z: [&[f64]; 3], scal: &[f64]) -> f64 {
+    let n = scal.len();
+    assert!(z.iter().all(|v| v.len() == n));
+    let mut sum = 0.0;
+    for i in 0..n {
+        let s = scal[i];
+        sum += (z[0][i] / s).powi(2) + (z[1][i] / s).powi(2) + (z[2][i] / s).powi(2);
+    }
+    sum
+}
+
+/// W += ΔW, then Z = T·W.
+#[inline(never)]
+fn newton_update(z: [&mut [f64]; 3], w: [&mut [f64]; 3]) {
+    let [z1, z2, z3] = z;
+    let [w1, w2, w3] = w;
+    let n = z1.len();
+    assert!(z2.len() == n && z3.len() == n && w1.len() == n && w2.len() == n && w3.len() == n);
+    for i in 0..n {
+        w1[i] += z1[i];
+        w2[i] += z2[i];
+        w3[i] += z3[i];
+        let w = [w1[i], w2[i], w3[i]];
+        z1[i] = T[0][0] * w[0] + T[0][1] * w[1] + T[0][2] * w[2];
+        z2[i] = T[1][0] * w[0] + T[1][1] * w[1] + T[1][2] * w[2];
+        z3[i] = T[2][0] * w[0] + T[2][1] * w[1] + T[2][2] * w[2];
     }
 }
 

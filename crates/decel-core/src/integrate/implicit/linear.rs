@@ -262,13 +262,26 @@ fn swap_rows(a: &mut [f64], m: usize, k: usize, p: usize) {
     top[k * m..(k + 1) * m].swap_with_slice(&mut bottom[..m]);
 }
 
+/// The first row in k..m of the largest `size` (a NaN is never larger).
+#[inline(always)]
+fn pivot(k: usize, m: usize, size: impl Fn(usize) -> f64) -> usize {
+    let (mut p, mut best) = (k, size(k));
+    for i in k + 1..m {
+        let s = size(i);
+        if s > best {
+            (p, best) = (i, s);
+        }
+    }
+    p
+}
+
 /// In-place LU with partial pivoting of the row-major m×m matrix `a` (P·A = L·U, L unit
 /// lower below the diagonal); `ip[k]` is the row swapped with row k. False if a pivot is
 /// zero or not finite.
 pub(super) fn lu_real(m: usize, a: &mut [f64], ip: &mut [usize]) -> bool {
     let a = &mut a[..m * m];
     for k in 0..m {
-        let p = (k..m).fold(k, |p, i| if a[i * m + k].abs() > a[p * m + k].abs() { i } else { p });
+        let p = pivot(k, m, |i| a[i * m + k].abs());
         ip[k] = p;
         if a[p * m + k] == 0.0 || !a[p * m + k].is_finite() {
             return false;
@@ -312,8 +325,7 @@ pub(super) fn solve_real(m: usize, a: &[f64], ip: &[usize], b: &mut [f64]) {
 pub(super) fn lu_complex(m: usize, ar: &mut [f64], ai: &mut [f64], ip: &mut [usize]) -> bool {
     let (ar, ai) = (&mut ar[..m * m], &mut ai[..m * m]);
     for k in 0..m {
-        let modulus = |i: usize| ar[i * m + k].abs() + ai[i * m + k].abs();
-        let p = (k..m).fold(k, |p, i| if modulus(i) > modulus(p) { i } else { p });
+        let p = pivot(k, m, |i| ar[i * m + k].abs() + ai[i * m + k].abs());
         ip[k] = p;
         let (pr, pi) = (ar[p * m + k], ai[p * m + k]);
         let den = pr * pr + pi * pi;
