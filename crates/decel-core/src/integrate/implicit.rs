@@ -139,6 +139,10 @@ pub(super) struct Implicit {
     accepted_since_start: u64,
     /// Spectral radius of J (NaN until [`Implicit::spectral_radius`] is asked for it).
     rho: f64,
+    /// J's nonzero entries `(j, Jᵢⱼ)`, row i's at `jac_entries[jac_rows[i]..jac_rows[i + 1]]`
+    /// (scratch of the power iteration).
+    jac_entries: Box<[(usize, f64)]>,
+    jac_rows: Box<[usize]>,
 }
 
 impl Implicit {
@@ -178,6 +182,8 @@ impl Implicit {
             err_acc: 1e-2,
             accepted_since_start: 0,
             rho: f64::NAN,
+            jac_entries: vec![(0, 0.0); n * n].into_boxed_slice(),
+            jac_rows: vec![0; n + 1].into_boxed_slice(),
         }
     }
 
@@ -223,11 +229,29 @@ impl Implicit {
         for (i, vi) in v.iter_mut().enumerate() {
             *vi = 1.0 + 0.1 * (i % 7) as f64;
         }
+        // J's nonzero entries, row by row (J is sparse: 150 of 676 on the peer descent);
+        // each product then adds the same terms in the same order.
+        let mut e = 0;
+        for (i, row) in self.jac.chunks_exact(n).enumerate() {
+            self.jac_rows[i] = e;
+            for (j, &a) in row.iter().enumerate() {
+                if a != 0.0 {
+                    self.jac_entries[e] = (j, a);
+                    e += 1;
+                }
+            }
+        }
+        self.jac_rows[n] = e;
+        let (rows, entries) = (&self.jac_rows[..=n], &self.jac_entries[..e]);
         let mut log_growth = 0.0;
         for it in 0..ITERATIONS {
             let vn = v.iter().map(|x| x * x).sum::<f64>().sqrt();
-            for (jvi, row) in jv.iter_mut().zip(self.jac.chunks_exact(n)) {
-                *jvi = row.iter().zip(v.iter()).map(|(a, x)| a * x).sum::<f64>() / vn;
+            for (i, jvi) in jv.iter_mut().enumerate() {
+                let mut s = -0.0;
+                for &(j, a) in &entries[rows[i]..rows[i + 1]] {
+                    s += a * v[j];
+                }
+                *jvi = s / vn;
             }
             let g = jv.iter().map(|x| x * x).sum::<f64>().sqrt();
             if !(g > 0.0) || !g.is_finite() {
@@ -534,8 +558,9 @@ impl Stepper for Implicit {
     fn dense(&self, core: &Core, th: f64, out: &mut [f64]) {
         let s = th - 1.0;
         let (c1m1, c2m1) = (self.k.c1 - 1.0, self.k.c2 - 1.0);
-        for (i, o) in out.iter_mut().enumerate() {
-            *o = core.y[i] + s * (self.cont[0][i] + (s - c2m1) * (self.cont[1][i] + (s - c1m1) * self.cont[2][i]));
+        let [c1, c2, c3] = &self.cont;
+        for ((((o, y), c1), c2), c3) in out.iter_mut().zip(&core.y[..]).zip(&c1[..]).zip(&c2[..]).zip(&c3[..]) {
+            *o = y + s * (c1 + (s - c2m1) * (c2 + (s - c1m1) * c3));
         }
     }
 

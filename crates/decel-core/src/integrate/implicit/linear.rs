@@ -50,10 +50,18 @@ pub(super) struct NewtonSystems {
     lu2r: Box<[f64]>,
     lu2i: Box<[f64]>,
     ip2: Box<[usize]>,
-    /// J among the leading rows (`nl`×`nl`), and the kept rows' entries in the leading
-    /// then the trailing columns (`m`×(`nl` + `nt`)), gathered by [`NewtonSystems::analyse`].
-    lead_jac: Box<[f64]>,
+    /// J among the leading rows, its nonzero entries `(q, J)` of row p at
+    /// `lead_jac[lead_start[p]..lead_start[p + 1]]` (q < p: columns solved before), and
+    /// the kept rows' entries in those leading then the trailing columns: the columns
+    /// with a nonzero entry, `couple_col[..nc]` (of the `nl + nt` eliminated unknowns, in
+    /// that order), each stored whole (`m` rows, `couple[c·m..(c + 1)·m]`). Gathered by
+    /// [`NewtonSystems::analyse`]; an entry left out is an exact zero, whose product
+    /// adds nothing.
+    lead_jac: Box<[(usize, f64)]>,
+    lead_start: Box<[usize]>,
     couple: Box<[f64]>,
+    couple_col: Box<[usize]>,
+    nc: usize,
     /// The kept right-hand side, and the eliminated unknowns gathered (scratch).
     xr: Box<[f64]>,
     xi: Box<[f64]>,
@@ -61,10 +69,20 @@ pub(super) struct NewtonSystems {
     gi: Box<[f64]>,
 }
 
-/// Σ aᵢbᵢ
-#[inline]
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
+/// `out[r] = Σ_c couple[c·m + r]·g[cols[c]]` for each kept row r, the terms in column
+/// order (a row's dot product, the rows side by side: the inner loop vectorises).
+fn couple_sums(out: &mut [f64], couple: &[f64], cols: &[usize], g: &[f64]) {
+    let m = out.len();
+    out.fill(-0.0);
+    if m == 0 {
+        return;
+    }
+    for (column, &q) in couple.chunks_exact(m).zip(cols) {
+        let gq = g[q];
+        for (o, &a) in out.iter_mut().zip(column) {
+            *o += a * gq;
+        }
+    }
 }
 
 /// (a + ib)(c + id)
@@ -95,8 +113,11 @@ impl NewtonSystems {
             lu2r: mat(),
             lu2i: mat(),
             ip2: vec![0; n].into_boxed_slice(),
-            lead_jac: mat(),
+            lead_jac: vec![(0, 0.0); n * n].into_boxed_slice(),
+            lead_start: vec![0; n + 1].into_boxed_slice(),
             couple: mat(),
+            couple_col: vec![0; n].into_boxed_slice(),
+            nc: 0,
             xr: buf(),
             xi: buf(),
             gr: buf(),
@@ -157,18 +178,52 @@ impl NewtonSystems {
                 self.m += 1;
             }
         }
-        let (nl, w) = (self.nl, self.nl + self.nt);
+        self.gather_lead(jac);
+        self.gather_couple(jac);
+    }
+
+    /// The leading rows' nonzero entries, row by row (all in columns solved before).
+    fn gather_lead(&mut self, jac: &[f64]) {
+        let (n, nl) = (self.n, self.nl);
+        let mut e = 0;
         for (p, &i) in self.lead[..nl].iter().enumerate() {
-            for (q, &j) in self.lead[..nl].iter().enumerate() {
-                self.lead_jac[p * nl + q] = jac[i * n + j];
+            self.lead_start[p] = e;
+            for (q, &j) in self.lead[..p].iter().enumerate() {
+                if jac[i * n + j] != 0.0 {
+                    self.lead_jac[e] = (q, jac[i * n + j]);
+                    e += 1;
+                }
             }
         }
-        for (r, &i) in self.free[..self.m].iter().enumerate() {
-            let columns = self.lead[..nl].iter().copied().chain(self.trail[..self.nt].iter().map(|t| t.0));
-            for (q, j) in columns.enumerate() {
-                self.couple[r * w + q] = jac[i * n + j];
+        self.lead_start[nl] = e;
+    }
+
+    /// The kept rows' entries in the eliminated columns that have one.
+    fn gather_couple(&mut self, jac: &[f64]) {
+        let (n, m, nl) = (self.n, self.m, self.nl);
+        self.nc = 0;
+        let columns = self.lead[..nl].iter().copied().chain(self.trail[..self.nt].iter().map(|t| t.0));
+        for (q, j) in columns.enumerate() {
+            if self.free[..m].iter().all(|&i| jac[i * n + j] == 0.0) {
+                continue;
             }
+            let column = &mut self.couple[self.nc * m..(self.nc + 1) * m];
+            for (x, &i) in column.iter_mut().zip(&self.free[..m]) {
+                *x = jac[i * n + j];
+            }
+            self.couple_col[self.nc] = q;
+            self.nc += 1;
         }
+    }
+
+    /// `g[p]` of leading row p: (b + Σ J·g over its entries)·`scale`, in order.
+    #[inline(always)]
+    fn lead_sum(&self, p: usize, g: &[f64]) -> f64 {
+        let mut s = -0.0;
+        for &(q, a) in &self.lead_jac[self.lead_start[p]..self.lead_start[p + 1]] {
+            s += a * g[q];
+        }
+        s
     }
 
     /// Form and factor the kept c − J for c = γ/h (real) and c = α/h + iβ/h; false if
@@ -209,14 +264,16 @@ impl NewtonSystems {
         // The leading unknowns in order, then the trailing rows' b/c: what the kept rows
         // take from the eliminated columns is one dot product each.
         for (p, &i) in self.lead[..nl].iter().enumerate() {
-            self.gr[p] = (b[i] + dot(&self.lead_jac[p * nl..p * nl + p], &self.gr[..p])) * q;
+            self.gr[p] = (b[i] + self.lead_sum(p, &self.gr)) * q;
             b[i] = self.gr[p];
         }
         for (g, &(k, _, _)) in self.gr[nl..w].iter_mut().zip(&self.trail[..nt]) {
             *g = b[k] * q;
         }
-        for (r, &i) in self.free[..m].iter().enumerate() {
-            self.xr[r] = b[i] + dot(&self.couple[r * w..(r + 1) * w], &self.gr[..w]);
+        let cols = &self.couple_col[..self.nc];
+        couple_sums(&mut self.xr[..m], &self.couple[..self.nc * m], cols, &self.gr[..w]);
+        for (x, &i) in self.xr[..m].iter_mut().zip(&self.free[..m]) {
+            *x = b[i] + *x;
         }
         solve_real(m, &self.lu1, &self.ip1, &mut self.xr[..m]);
         for (r, &i) in self.free[..m].iter().enumerate() {
@@ -232,18 +289,19 @@ impl NewtonSystems {
         let (m, nl, nt, q) = (self.m, self.nl, self.nt, self.c_inv);
         let w = nl + nt;
         for (p, &i) in self.lead[..nl].iter().enumerate() {
-            let row = &self.lead_jac[p * nl..p * nl + p];
-            let s = (br[i] + dot(row, &self.gr[..p]), bi[i] + dot(row, &self.gi[..p]));
+            let s = (br[i] + self.lead_sum(p, &self.gr), bi[i] + self.lead_sum(p, &self.gi));
             (self.gr[p], self.gi[p]) = cmul(s, q);
             (br[i], bi[i]) = (self.gr[p], self.gi[p]);
         }
         for (p, &(k, _, _)) in self.trail[..nt].iter().enumerate() {
             (self.gr[nl + p], self.gi[nl + p]) = cmul((br[k], bi[k]), q);
         }
+        let (cols, couple) = (&self.couple_col[..self.nc], &self.couple[..self.nc * m]);
+        couple_sums(&mut self.xr[..m], couple, cols, &self.gr[..w]);
+        couple_sums(&mut self.xi[..m], couple, cols, &self.gi[..w]);
         for (r, &i) in self.free[..m].iter().enumerate() {
-            let row = &self.couple[r * w..(r + 1) * w];
-            self.xr[r] = br[i] + dot(row, &self.gr[..w]);
-            self.xi[r] = bi[i] + dot(row, &self.gi[..w]);
+            self.xr[r] = br[i] + self.xr[r];
+            self.xi[r] = bi[i] + self.xi[r];
         }
         solve_complex(m, &self.lu2r, &self.lu2i, &self.ip2, &mut self.xr[..m], &mut self.xi[..m]);
         for (r, &i) in self.free[..m].iter().enumerate() {
@@ -435,9 +493,21 @@ mod tests {
         // and y1' = 2·y4 (trailing), y2' = y2 + y5 (kept: two entries), y6' = y0 (kept: its
         // column is trailing), rows 3–5 dense (and fed by the leading unknowns). Solved
         // reduced against the full system by the plain LU, real and complex: equal to
-        // rounding, with a kept system of 5.
+        // rounding, with a kept system of 5. Then again with y8 reaching no kept row: its
+        // column is left out of the kept rows' products.
         let n = 9;
-        let mut jac: Vec<f64> = (0..n * n).map(|k| 0.3 * entry(k / n % 7, k % n % 7) + 0.01 * (k % n) as f64).collect();
+        let jac: Vec<f64> = (0..n * n).map(|k| 0.3 * entry(k / n % 7, k % n % 7) + 0.01 * (k % n) as f64).collect();
+        structured_rows_solved_as_the_full_system(jac.clone(), false);
+        structured_rows_solved_as_the_full_system(jac, true);
+    }
+
+    fn structured_rows_solved_as_the_full_system(mut jac: Vec<f64>, sparse: bool) {
+        let n = 9;
+        if sparse {
+            for i in [2, 3, 4, 5, 6] {
+                jac[i * n + 8] = 0.0;
+            }
+        }
         let mut only = |i: usize, entries: &[(usize, f64)]| {
             jac[i * n..(i + 1) * n].fill(0.0);
             for &(j, a) in entries {
@@ -455,6 +525,8 @@ mod tests {
         assert_eq!((sys.nl, sys.nt, sys.m), (2, 2, 5));
         assert_eq!(&sys.lead[..2], &[7, 8]);
         assert_eq!(&sys.trail[..2], &[(0, 3, 1.0), (1, 4, 2.0)]);
+        // Eliminated columns y7, y8, y0, y1: all reach the kept rows, or all but y8.
+        assert_eq!(&sys.couple_col[..sys.nc], if sparse { &[0, 2, 3][..] } else { &[0, 1, 2, 3][..] });
         let (g, al, be) = (2.7, 1.9, 1.4);
         assert!(sys.factor(&jac, g, al, be));
         let b: Vec<f64> = (0..n).map(|i| i as f64 - 2.5).collect();
