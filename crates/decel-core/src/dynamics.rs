@@ -640,6 +640,12 @@ pub fn tether_only(model: &Model, disc: &Discrete, t: f64, y: &[f64], k: usize) 
 /// gravitational in the inverse-square field of the report's Earth radius, and the springs'.
 /// Conserved when aerodynamics, tether damping and every time dependence are off.
 pub fn mechanical_energy(model: &Model, disc: &Discrete, t: f64, y: &[f64]) -> f64 {
+    mechanical_energy_with(model, disc, t, y, None)
+}
+
+/// [`mechanical_energy`], each attached tether's elongation read from `tethers` (its
+/// evaluation at (t, y), a run's probe) instead of evaluated anew.
+pub fn mechanical_energy_with(model: &Model, disc: &Discrete, t: f64, y: &[f64], tethers: Option<&[TetherEval]>) -> f64 {
     use crate::atmosphere::{EARTH_RADIUS_REPORT as RE, G0};
     let fb = &disc.forebody;
     let fore = Body::read(y, state::FOREBODY);
@@ -663,7 +669,8 @@ pub fn mechanical_energy(model: &Model, disc: &Discrete, t: f64, y: &[f64]) -> f
         }
         if disc.decelerators[k].lifecycle == Lifecycle::Attached {
             let g = d.geometry(disc.area(d, k, t));
-            e += d.spring.energy(tether_only(model, disc, t, y, k).elongation, g.cos_sigma);
+            let elongation = tethers.map_or_else(|| tether_only(model, disc, t, y, k).elongation, |e| e[k].elongation);
+            e += d.spring.energy(elongation, g.cos_sigma);
         }
     }
     e

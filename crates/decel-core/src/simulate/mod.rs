@@ -265,6 +265,10 @@ struct Run<'a> {
     /// Scratch of the event functions' size, for the root search.
     g_scratch: Vec<f64>,
     conservative: bool,
+    /// The modes are those of the last row recorded: set by a row, cleared after whatever
+    /// may switch a mode (an event, the agenda's actions), so the output rows between
+    /// need not compare them (a few hundred instructions a row).
+    modes_recorded: bool,
     progress: Option<&'a AtomicU64>,
     warnings: Vec<String>,
 }
@@ -335,6 +339,7 @@ impl<'a> Run<'a> {
             g: vec![0.0; n_g],
             g_scratch: vec![0.0; n_g],
             conservative: conserves_energy(model),
+            modes_recorded: false,
             progress: None,
             warnings: Vec::new(),
         }
@@ -357,9 +362,16 @@ impl<'a> Run<'a> {
     /// Record a row (and the tracked figures) for a state: the state now, its columns
     /// when the history is read (rows.rs).
     fn record(&mut self, t: f64, y: &[f64]) -> Result<(), RunError> {
+        self.record_row(t, y, false)
+    }
+
+    /// [`Run::record`]; `same_modes` when the modes are those of the last row recorded
+    /// ([`Run::modes_recorded`]), so the row need not compare them.
+    fn record_row(&mut self, t: f64, y: &[f64], same_modes: bool) -> Result<(), RunError> {
         let sample = rows::sample(self.model, &self.sys.disc, t, y)?;
         self.tracker.observe(&sample);
-        self.rows.push(t, y, &self.sys.disc, self.tracker.stabilisation.values());
+        self.rows.push(t, y, &self.sys.disc, self.tracker.stabilisation.values(), same_modes);
+        self.modes_recorded = true;
         Ok(())
     }
 
@@ -367,7 +379,12 @@ impl<'a> Run<'a> {
     /// states are interpolated).
     fn track_energy(&mut self) {
         if self.conservative {
-            let e = dynamics::mechanical_energy(self.model, &self.sys.disc, self.integ.t(), self.integ.y());
+            let (t, y) = (self.integ.t(), self.integ.y());
+            // The tethers from the probe when it was taken here (the step's last stage).
+            let probe = self.sys.probe.borrow();
+            let tethers = probe.is_at(t, y).then_some(&probe.tethers[..]);
+            let e = dynamics::mechanical_energy_with(self.model, &self.sys.disc, t, y, tethers);
+            drop(probe);
             let e0 = *self.tracker.energy0.get_or_insert(e);
             self.tracker.energy_drift = self.tracker.energy_drift.max(((e - e0) / e0).abs());
         }
@@ -504,6 +521,7 @@ impl<'a> Run<'a> {
         self.record(t0, &y0)?;
         self.track_energy();
         self.next_output = 1;
+        self.modes_recorded = false;
         // Each mode holds at the start by the rules of start_modes: its guard counts as positive.
         self.refresh_event_functions(t0, &y0);
         self.refresh_edges()?;
@@ -562,6 +580,7 @@ impl<'a> Run<'a> {
                 {
                     self.g[i] = g_new[i].signum() * f64::MIN_POSITIVE;
                 }
+                self.modes_recorded = false;
                 continue;
             }
             let ends = self.end_edges()?;
@@ -580,6 +599,7 @@ impl<'a> Run<'a> {
                     return Ok(());
                 }
                 let disc_before = self.sys.disc;
+                self.modes_recorded = false;
                 let changed = self.drain_due(tb, &mut y)?;
                 if changed {
                     self.restart(tb, &y, self.sys.disc != disc_before)?;
@@ -798,7 +818,7 @@ impl<'a> Run<'a> {
             }
             let mut y = std::mem::take(&mut self.row_state);
             self.integ.dense(to, &mut y);
-            let recorded = self.record(to, &y);
+            let recorded = self.record_row(to, &y, self.modes_recorded);
             self.row_state = y;
             recorded?;
             self.next_output += 1;

@@ -67,34 +67,55 @@ impl Rows {
 
     /// Add a row. One at the time of the last (an event on an output time) replaces it, so
     /// times increase strictly and the row shows the state after the event; a summary-only
-    /// store keeps only the newest.
-    pub(crate) fn push(&mut self, t: f64, y: &[f64], disc: &Discrete, signed: [f64; 2]) {
+    /// store keeps only the newest. `same_modes`: the caller knows `disc` to be the modes of
+    /// the last row (then they are not compared).
+    pub(crate) fn push(&mut self, t: f64, y: &[f64], disc: &Discrete, signed: [f64; 2], same_modes: bool) {
         let replace = self.t.last().is_some_and(|lt| (t - lt).abs() <= 1e-12 * t.abs().max(1.0));
-        if self.keep_last || replace {
-            self.pop();
+        if (self.keep_last || replace) && !self.t.is_empty() {
+            // In place (a summary-only run copies no modes per row).
+            let i = self.t.len() - 1;
+            self.t[i] = t;
+            self.states[i * self.dim..].copy_from_slice(y);
+            self.signed[i] = signed;
+            if !same_modes {
+                self.set_last_modes(disc);
+            }
+            debug_assert!(self.same(self.modes(i), disc), "rows: the modes changed unannounced at t = {t}");
+            return;
         }
         let i = self.t.len();
         self.t.push(t);
         self.states.extend_from_slice(y);
         self.signed.push(signed);
-        // Only the model's decelerators' modes can differ (the rest keep their defaults).
-        let decelerators = self.dim / state::BODY_LEN - 1;
-        let same = |m: &Discrete| {
-            m.forebody == disc.forebody && m.decelerators[..decelerators] == disc.decelerators[..decelerators]
-        };
-        if self.modes.last().is_none_or(|(_, m)| !same(m)) {
+        if same_modes && !self.modes.is_empty() {
+            debug_assert!(self.same(self.modes(i), disc), "rows: the modes changed unannounced at t = {t}");
+            return;
+        }
+        if self.modes.last().is_none_or(|(_, m)| !self.same(m, disc)) {
             self.modes.push((i, *disc));
         }
     }
 
-    fn pop(&mut self) {
-        let Some(i) = self.t.len().checked_sub(1) else { return };
-        self.t.pop();
-        self.states.truncate(i * self.dim);
-        self.signed.pop();
-        if self.modes.last().is_some_and(|(first, _)| *first == i) {
+    /// The last row's modes become `disc`: its own entry is replaced (or dropped when the
+    /// row before has these), or one starts there.
+    fn set_last_modes(&mut self, disc: &Discrete) {
+        let (i, n) = (self.t.len() - 1, self.modes.len());
+        if self.modes[n - 1].0 != i {
+            if !self.same(&self.modes[n - 1].1, disc) {
+                self.modes.push((i, *disc));
+            }
+        } else if n >= 2 && self.same(&self.modes[n - 2].1, disc) {
             self.modes.pop();
+        } else {
+            self.modes[n - 1].1 = *disc;
         }
+    }
+
+    /// Whether two sets of modes agree on the model's bodies (only the model's
+    /// decelerators' modes can differ: the rest keep their defaults).
+    fn same(&self, m: &Discrete, disc: &Discrete) -> bool {
+        let decelerators = self.dim / state::BODY_LEN - 1;
+        m.forebody == disc.forebody && m.decelerators[..decelerators] == disc.decelerators[..decelerators]
     }
 }
 
@@ -154,14 +175,17 @@ pub(crate) fn sample(model: &Model, disc: &Discrete, t: f64, y: &[f64]) -> Resul
 /// for rows the run has sampled) ends the history there, with the error.
 pub fn history(model: &Model, rows: &Rows, states: bool) -> (History, Option<RunError>) {
     let mut layout = Layout::new(model);
+    let width = layout.names.len();
     let mut history = History {
-        names: layout.names.clone(),
+        // The names move (filling a row reads only the layout's sources): a copy was a
+        // hundred strings allocated and freed, a third of a summary-only run's history.
+        names: std::mem::take(&mut layout.names),
         // (vec![v; n] would clone v without its capacity.)
-        columns: (0..layout.names.len()).map(|_| Vec::with_capacity(rows.len())).collect(),
+        columns: (0..width).map(|_| Vec::with_capacity(rows.len())).collect(),
         ..Default::default()
     };
     let mut snapshot = Snapshot::default();
-    let mut row = vec![0.0; layout.names.len()];
+    let mut row = vec![0.0; width];
     for i in 0..rows.len() {
         let (t, y, disc) = (rows.t[i], rows.state(i), rows.modes(i));
         if let Err(e) = evaluate_into(model, disc, t, y, &mut snapshot) {
