@@ -218,7 +218,9 @@ fn evaluate_with(
     let mut tether_moment_cg = Vec3::zeros();
     for (k, d) in model.decelerators.iter().enumerate() {
         let e = match disc.decelerators[k].lifecycle {
-            Lifecycle::Attached | Lifecycle::Free => decelerator_eval(model, d, disc, t, y, &fore, k, contact.as_ref().map(|c| &c[k]))?,
+            Lifecycle::Attached | Lifecycle::Free => {
+                decelerator_eval(model, d, disc, t, y, &fore, k, contact.as_ref().map(|c| &c[k]))?
+            }
             Lifecycle::Deploying => pack_eval(model, d, disc, t, y, &fore, k)?,
             Lifecycle::Stowed | Lifecycle::Released => DeceleratorEval::default(),
         };
@@ -661,7 +663,13 @@ pub fn mechanical_energy(model: &Model, disc: &Discrete, t: f64, y: &[f64]) -> f
 
 /// [`mechanical_energy`], each attached tether's elongation read from `tethers` (its
 /// evaluation at (t, y), a run's probe) instead of evaluated anew.
-pub fn mechanical_energy_with(model: &Model, disc: &Discrete, t: f64, y: &[f64], tethers: Option<&[TetherEval]>) -> f64 {
+pub fn mechanical_energy_with(
+    model: &Model,
+    disc: &Discrete,
+    t: f64,
+    y: &[f64],
+    tethers: Option<&[TetherEval]>,
+) -> f64 {
     use crate::atmosphere::{EARTH_RADIUS_REPORT as RE, G0};
     let fb = &disc.forebody;
     let fore = Body::read(y, state::FOREBODY);

@@ -419,10 +419,18 @@ impl<'a> Run<'a> {
         for (k, gk) in g[..n].iter_mut().enumerate() {
             let mode = &disc.decelerators[k];
             *gk = match mode.lifecycle {
-                Lifecycle::Attached => match probe {
-                    Some(p) => tether_guard(mode.tether, &p.tethers[k], &model.decelerators[k].spring),
-                    None => tether_guard(mode.tether, &dynamics::tether_only(model, disc, t, y, k), &model.decelerators[k].spring),
-                },
+                Lifecycle::Attached => {
+                    // The probe's evaluation read in place; without one, evaluated here.
+                    let fresh;
+                    let e = match probe {
+                        Some(p) => &p.tethers[k],
+                        None => {
+                            fresh = dynamics::tether_only(model, disc, t, y, k);
+                            &fresh
+                        }
+                    };
+                    tether_guard(mode.tether, e, &model.decelerators[k].spring)
+                }
                 Lifecycle::Deploying => -dynamics::tether_only(model, disc, t, y, k).elongation,
                 Lifecycle::Stowed | Lifecycle::Released | Lifecycle::Free => 1.0,
             };
