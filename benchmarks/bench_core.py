@@ -60,9 +60,16 @@ def main() -> None:
     args = parser.parse_args()
     sample = decel.sample_case()
 
+    # Batches of 200k, their median: one long batch takes whatever the host's other tenants
+    # leave it (this VM's speed drifts), the median of many is the machine's.
     n = 2_000_000
-    seconds = _core.time_derivative(sample._core, n)
-    print(f"derivative: {n / seconds / 1e6:.2f} million evaluations per second ({seconds / n * 1e9:.0f} ns each, sample problem, one core)")
+    _core.time_derivative(sample._core, n // 10)
+    batches = sorted(_core.time_derivative(sample._core, n // 10) / (n // 10) for _ in range(15))
+    seconds = statistics.median(batches) * n
+    print(
+        f"derivative: {n / seconds / 1e6:.2f} million evaluations per second ({seconds / n * 1e9:.0f} ns each,"
+        f" median of 15 batches of 200k, fastest {batches[0] * 1e9:.0f} ns; sample problem, one core)"
+    )
     one = _core.time_derivative(several(sample, 1)._core, n // 4) / (n // 4)
     four = _core.time_derivative(several(sample, 4)._core, n // 4) / (n // 4)
     print(f"derivative with 4 decelerators (a cluster with contact) {four * 1e9:.0f} ns against 1: {one * 1e9:.0f} ns, ratio {four / one:.2f} (target < 4)")
