@@ -1,6 +1,7 @@
 //! Aerodynamics of the two bodies (model.md sections 6 and 7.4).
 
 use crate::frames::Vec3;
+use crate::math;
 use crate::table::{Grid, Loc, Table2, Table3};
 
 /// Tables that left their grid during a lookup, as bit flags (for the run's warnings).
@@ -221,17 +222,17 @@ fn roll_angle(v: &Vec3) -> f64 {
     if v.y == 0.0 && v.z == 0.0 {
         0.0
     } else {
-        (-v.y).atan2(-v.z)
+        math::atan2(-v.y, -v.z)
     }
 }
 
 /// Angle of attack and (sin φ, cos φ) of the aerodynamic roll angle φ of an air-relative
 /// velocity in body axes, the sine and cosine read off the cross flow (no trigonometric
 /// call; they agree with those of [`incidence`]'s angle to an ulp). No cross flow: φ = 0.
-#[inline]
+#[inline(always)]
 pub fn cross_flow(v: &Vec3) -> (f64, f64, f64) {
     let cross = (v.y * v.y + v.z * v.z).sqrt();
-    let alpha = cross.atan2(v.x);
+    let alpha = math::atan2(cross, v.x);
     if cross == 0.0 {
         (alpha, 0.0, 1.0)
     } else {

@@ -18,6 +18,7 @@ pub mod error;
 pub mod frames;
 pub mod inflation;
 pub mod integrate;
+pub mod math;
 pub mod mode;
 pub mod model;
 pub mod simulate;
