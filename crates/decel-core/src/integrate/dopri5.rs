@@ -285,6 +285,27 @@ impl Stepper for Dopri5 {
         Ok(())
     }
 
+    /// An unfitted step: its value from the stages in one pass, the fit's and the
+    /// interpolant's arithmetic in their order (a row alone in its step: 40% of the fit
+    /// and read).
+    fn dense_once<S: OdeSystem>(
+        &mut self,
+        core: &mut Core,
+        _sys: &S,
+        th: f64,
+        out: &mut [f64],
+    ) -> Result<(), IntegrateError<S::Error>> {
+        if self.dense_state == DenseState::Ready {
+            self.dense(core, th, out);
+            return Ok(());
+        }
+        assert!(self.dense_state == DenseState::Pending, "dopri5: dense output after a later step failed");
+        let k = [&core.f_prev[..], &self.k3, &self.k4, &self.k5, &self.k6, &core.f];
+        let h = [self.h_step, core.t - core.t_prev];
+        dense_unfitted(out, [&core.y_prev, &core.y], k, h, th);
+        Ok(())
+    }
+
     fn restart(&mut self, core: &Core, last_step: f64) {
         if last_step > 0.0 {
             // A sliver step (clipped to a nearby t_limit) says nothing about the
@@ -318,6 +339,25 @@ fn weigh<const N: usize>(out: &mut [f64], h: f64, a: [f64; N], k: [&[f64]; N]) {
     assert!(all_of_length(&k, out.len()));
     for (i, o) in out.iter_mut().enumerate() {
         *o = h * weighted_sum(&a, &k, i);
+    }
+}
+
+/// The dense output at `th` of a step from y0 to y1 with stages k (k1 = f0 … k7 = f1) and
+/// h = [the step's h, t − t_prev]: [`weigh`]'s correction, `hermite_fit`'s Δ, r3, r4 and
+/// `Hermite::eval`'s nesting, operation for operation (so the same bits), in one loop.
+#[inline(never)]
+fn dense_unfitted(out: &mut [f64], y: [&[f64]; 2], k: [&[f64]; 6], h: [f64; 2], th: f64) {
+    let n = out.len();
+    let [y0, y1] = y;
+    assert!(y0.len() == n && y1.len() == n && all_of_length(&k, n));
+    let (f0, f1) = (k[0], k[5]);
+    let th1 = 1.0 - th;
+    for i in 0..n {
+        let q = h[0] * weighted_sum(&[D1, D3, D4, D5, D6, D7], &k, i);
+        let d = y1[i] - y0[i];
+        let c3 = h[1] * f0[i] - d;
+        let r4 = d - h[1] * f1[i] - c3;
+        out[i] = y0[i] + th * (d + th1 * (c3 + th * (r4 + th1 * q)));
     }
 }
 

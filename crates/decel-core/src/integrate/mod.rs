@@ -344,6 +344,20 @@ trait Stepper {
     fn prepare_dense<S: OdeSystem>(&mut self, _core: &mut Core, _sys: &S) -> Result<(), IntegrateError<S::Error>> {
         Ok(())
     }
+    /// The dense output at `th` in (0, 1) of the last accepted step, for a step read once:
+    /// the numbers of `prepare_dense` then `dense`, bit for bit, a method may leave the step
+    /// unfitted (a later `prepare_dense` fits it).
+    fn dense_once<S: OdeSystem>(
+        &mut self,
+        core: &mut Core,
+        sys: &S,
+        th: f64,
+        out: &mut [f64],
+    ) -> Result<(), IntegrateError<S::Error>> {
+        self.prepare_dense(core, sys)?;
+        self.dense(core, th, out);
+        Ok(())
+    }
 }
 
 /// The method in use, with its own work buffers.
@@ -542,6 +556,27 @@ impl Integrator {
     /// dense output.
     pub fn prepare_dense<S: OdeSystem>(&mut self, sys: &S) -> Result<(), IntegrateError<S::Error>> {
         with_stepper!(&mut self.stepping, s => s.prepare_dense(&mut self.core, sys))
+    }
+
+    /// [`Integrator::prepare_dense`] then [`Integrator::dense`] (the same numbers, bit for
+    /// bit), for a step read only here: Dormand–Prince then computes the value from the
+    /// step's stages without fitting the interpolant (a later `prepare_dense` still can).
+    pub fn dense_once<S: OdeSystem>(
+        &mut self,
+        sys: &S,
+        t: f64,
+        out: &mut [f64],
+    ) -> Result<(), IntegrateError<S::Error>> {
+        let core = &self.core;
+        assert_eq!(out.len(), core.dim, "integrator: dense output buffer has the wrong length");
+        if t == core.t || core.t == core.t_prev || t == core.t_prev {
+            // The endpoints (and a restart's single point): as `dense` has them.
+            self.prepare_dense(sys)?;
+            self.dense(t, out);
+            return Ok(());
+        }
+        let th = (t - core.t_prev) / (core.t - core.t_prev);
+        with_stepper!(&mut self.stepping, s => s.dense_once(&mut self.core, sys, th, out))
     }
 
     /// Accepted steps, rejected steps and rhs evaluations since `init`.
@@ -789,6 +824,47 @@ mod tests {
                 }
             }
             assert_eq!(eager.counters().rhs_evaluations, lazy.counters().rhs_evaluations);
+        }
+    }
+
+    #[test]
+    fn a_dense_value_read_once_is_the_fitted_ones_bit_for_bit() {
+        // `dense_once` on a lazy step (Dormand–Prince computes it from the stages, unfitted)
+        // gives the bits of an eager integrator's `dense`, inside the step and at its ends;
+        // and the step can still be fitted and read after it (the same bits again).
+        let e = 0.5;
+        let bits = |v: [f64; 4]| v.map(f64::to_bits);
+        for method in
+            [Method::DormandPrince54 { rtol: 1e-9, h_max: f64::INFINITY, h_init: 0.0 }, Method::Rk4 { h: 0.01 }]
+        {
+            let (mut eager, mut lazy) =
+                (Integrator::new(method, vec![1e-9; 4]), Integrator::new(method, vec![1e-9; 4]));
+            lazy.set_lazy_dense(true);
+            eager.init(&Kepler, 0.0, &kepler_exact(e, 0.0)).unwrap();
+            lazy.init(&Kepler, 0.0, &kepler_exact(e, 0.0)).unwrap();
+            let (mut a, mut b) = ([0.0; 4], [0.0; 4]);
+            for n in 0.. {
+                let r = eager.step(&Kepler, 2.0 * PI).unwrap();
+                lazy.step(&Kepler, 2.0 * PI).unwrap();
+                // The ends, and 199 θ inside (a reordered operation shows in a few).
+                for j in 0..=200 {
+                    let th = j as f64 / 200.0;
+                    let tm = if j == 200 { r.t } else { r.t_prev + th * (r.t - r.t_prev) };
+                    eager.dense(tm, &mut a);
+                    lazy.dense_once(&Kepler, tm, &mut b).unwrap();
+                    assert_eq!(bits(a), bits(b), "{method:?}: step {n}, θ = {th}");
+                }
+                if n % 2 == 0 {
+                    lazy.prepare_dense(&Kepler).unwrap();
+                    let tm = r.t_prev + 0.3 * (r.t - r.t_prev);
+                    eager.dense(tm, &mut a);
+                    lazy.dense(tm, &mut b);
+                    assert_eq!(bits(a), bits(b), "{method:?}: step {n}, fitted after");
+                }
+                if r.t >= 2.0 * PI {
+                    break;
+                }
+            }
         }
     }
 

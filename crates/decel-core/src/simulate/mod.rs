@@ -814,22 +814,27 @@ impl<'a> Run<'a> {
     /// Output rows at every output time in (t_prev, t], from the dense output.
     fn outputs_until(&mut self, t: f64) -> Result<(), RunError> {
         // An output time within rounding of the step's end belongs to this step.
-        let slack = 1e-9 * self.model.run.output_interval;
-        loop {
-            let to = self.output_time(self.next_output);
-            if to > t + slack {
-                break;
-            }
-            let to = to.min(t);
-            if to < t {
-                self.integ.prepare_dense(&self.sys).map_err(Self::integrate_error)?;
-            }
+        let end = t + self.model.run.output_interval * 1e-9;
+        let mut to = self.output_time(self.next_output);
+        while to <= end {
+            let next = self.output_time(self.next_output + 1);
+            let to_t = to.min(t);
             let mut y = std::mem::take(&mut self.row_state);
-            self.integ.dense(to, &mut y);
-            let recorded = self.record_row(to, &y, self.modes_recorded);
+            let read = if to_t == t {
+                self.integ.dense(t, &mut y);
+                Ok(())
+            } else if next > end {
+                // The step's only row: its value without fitting the step.
+                self.integ.dense_once(&self.sys, to_t, &mut y)
+            } else {
+                self.integ.prepare_dense(&self.sys).map(|()| self.integ.dense(to_t, &mut y))
+            };
+            let recorded =
+                read.map_err(Self::integrate_error).and_then(|()| self.record_row(to_t, &y, self.modes_recorded));
             self.row_state = y;
             recorded?;
             self.next_output += 1;
+            to = next;
         }
         Ok(())
     }
