@@ -4,7 +4,8 @@
 //! derivative of that case along its own path: at its output rows' states and modes,
 //! which cost more than the initial state when a tether is taut or a canopy fills), best
 //! of N runs: with its history's columns computed, with
-//! them deferred (the run records its rows' states; Python's default), and summary only.
+//! them deferred (the run records its rows' states; Python's default), and summary only
+//! (as Python's studies run it: its last row's columns deferred as well).
 //!
 //!     cargo run --release --example run_cost [runs]
 //!
@@ -81,6 +82,9 @@ fn derivative_seconds(model: &Model) -> f64 {
 enum Rows {
     Columns,
     Deferred,
+    /// Summary only as a study runs it (Python's `history=False`): its one row's columns
+    /// deferred too, never computed (they cost a layout of ~100 names and columns, 62 k
+    /// instructions, a tenth of the two-mass snatch's run).
     SummaryOnly,
 }
 
@@ -88,7 +92,7 @@ enum Rows {
 fn run_once(model: &Model, rows: Rows) -> RunResult {
     let options = Options {
         summary_only: matches!(rows, Rows::SummaryOnly),
-        defer_columns: matches!(rows, Rows::Deferred),
+        defer_columns: !matches!(rows, Rows::Columns),
         ..Default::default()
     };
     simulate_with(black_box(model), &options)

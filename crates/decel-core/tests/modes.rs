@@ -208,6 +208,38 @@ fn the_peak_tension_is_found_inside_long_steps() {
 }
 
 #[test]
+fn a_peak_just_before_an_event_in_its_step_is_found() {
+    // The floor is reached 10 µs after the first snatch's peak, inside the same 4 ms RK4
+    // step: the tension falls into the event, so the part of the step before it is
+    // searched (skipped as if still rising, the step would report its ends, below the
+    // peak by about (ωδ)²/2, ω ≈ 80 rad/s). The floor changes nothing before it, so the
+    // peak is the run's without the floor, found on the same step's dense output.
+    let model = snatch(0.06);
+    let free = with(&model, IntegratorKind::Rk4, Some(4e-3), 1e-8).summary;
+    // The forebody's height 10 µs after the peak, from rows every µs (rows do not cut steps).
+    let mut fine = model.clone();
+    fine.run.output_interval = 1e-6;
+    fine.run.t_end = free.t_peak_tension + 2e-5;
+    let r = with(&fine, IntegratorKind::Rk4, Some(4e-3), 1e-8);
+    let (t, z) = (r.history.column("t").unwrap(), r.history.column("z").unwrap());
+    let i = t.iter().position(|&x| x >= free.t_peak_tension + 1e-5).unwrap();
+    let mut floored = model.clone();
+    floored.run.min_altitude = z[i];
+    let s = with(&floored, IntegratorKind::Rk4, Some(4e-3), 1e-8).summary;
+    assert_eq!(s.end_reason.as_str(), "altitude");
+    assert!(s.t_end > s.t_peak_tension && s.t_end - s.t_peak_tension < 2e-5, "{} {}", s.t_end, s.t_peak_tension);
+    let err = (s.peak_tension / free.peak_tension - 1.0).abs();
+    eprintln!(
+        "peak {} N at {} s, floor at {} s: {err:e} from the run without it",
+        s.peak_tension, s.t_peak_tension, s.t_end
+    );
+    // Two golden sections on one step's dense output, to 1e-7 of the step (over the step
+    // and over its part before the floor): measured 1.5e-12 apart; bound 1e-10 (the run
+    // that skips this search fails it).
+    assert!(err < 1e-10, "{err:e}");
+}
+
+#[test]
 fn the_peak_is_never_after_the_run_ends() {
     // The floor is reached while the tension still rises after line stretch (at 0.05 s):
     // the peak is the tension at the end, not one read past it on the step's dense output.

@@ -868,9 +868,10 @@ impl<'a> Run<'a> {
 
     /// The peak tension over [ta, tb], a step or its part before an event at tb. The end's
     /// tension is a candidate; a maximum inside, bracketed by the tension's rate rising at
-    /// ta and falling at tb (or, before an event, rising at ta), is refined by golden
-    /// section on the dense output, unless the Hermite cubic through the two ends says it
-    /// cannot beat nine tenths of the peak so far. No part of a step past an event is read.
+    /// ta and falling at tb (or, before an event, rising at ta and not still rising into
+    /// the event: [`rises_into`]), is refined by golden section on the dense output, unless
+    /// the Hermite cubic through the two ends says it cannot beat nine tenths of the peak
+    /// so far. No part of a step past an event is read.
     fn track_peak_tension(
         &mut self,
         ta: f64,
@@ -903,8 +904,13 @@ impl<'a> Run<'a> {
             };
             let (fb, db) = match ends {
                 Some(e) => e[k],
-                // Before an event: the old mode's tension there, its rate unknown.
-                None => (tension(tb), f64::NAN),
+                // Before an event: the old mode's tension there, its rate unknown (NaN)
+                // unless the tension still rises into the event (any positive rate).
+                None => {
+                    let fb = tension(tb);
+                    let rising = da > 0.0 && rises_into(&mut tension, ta, tb, fb, 1e-7 * h);
+                    (fb, if rising { f64::INFINITY } else { f64::NAN })
+                }
             };
             let mut best = if fb > fa { (tb, fb) } else { (ta, fa) };
             if da > 0.0 && (db < 0.0 || db.is_nan()) {
@@ -1005,6 +1011,15 @@ impl<'a> Run<'a> {
             departed_momentum: self.departed,
         }
     }
+}
+
+/// Whether `tension` still rises into the end `tb` of [ta, tb], where it is `fb`: lower one
+/// search tolerance `tol` before it (an event's end, whose rate the step does not have).
+/// Rising there as at ta, the part of a step before an event is a step rising at both
+/// ends, which is not searched: the end is its peak (docs/model.md 10).
+fn rises_into(tension: &mut impl FnMut(f64) -> f64, ta: f64, tb: f64, fb: f64, tol: f64) -> bool {
+    let before = tb - tol;
+    before > ta && tension(before) < fb
 }
 
 /// What happens at a scheduled time.
