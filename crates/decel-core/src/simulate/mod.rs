@@ -814,22 +814,27 @@ impl<'a> Run<'a> {
     /// Output rows at every output time in (t_prev, t], from the dense output.
     fn outputs_until(&mut self, t: f64) -> Result<(), RunError> {
         // An output time within rounding of the step's end belongs to this step.
-        let slack = 1e-9 * self.model.run.output_interval;
-        loop {
-            let to = self.output_time(self.next_output);
-            if to > t + slack {
-                break;
-            }
-            let to = to.min(t);
-            if to < t {
-                self.integ.prepare_dense(&self.sys).map_err(Self::integrate_error)?;
-            }
+        let end = t + self.model.run.output_interval * 1e-9;
+        let mut to = self.output_time(self.next_output);
+        while to <= end {
+            let next = self.output_time(self.next_output + 1);
+            let to_t = to.min(t);
             let mut y = std::mem::take(&mut self.row_state);
-            self.integ.dense(to, &mut y);
-            let recorded = self.record_row(to, &y, self.modes_recorded);
+            let read = if to_t == t {
+                self.integ.dense(t, &mut y);
+                Ok(())
+            } else if next > end {
+                // The step's only row: its value without fitting the step.
+                self.integ.dense_once(&self.sys, to_t, &mut y)
+            } else {
+                self.integ.prepare_dense(&self.sys).map(|()| self.integ.dense(to_t, &mut y))
+            };
+            let recorded =
+                read.map_err(Self::integrate_error).and_then(|()| self.record_row(to_t, &y, self.modes_recorded));
             self.row_state = y;
             recorded?;
             self.next_output += 1;
+            to = next;
         }
         Ok(())
     }
@@ -868,9 +873,10 @@ impl<'a> Run<'a> {
 
     /// The peak tension over [ta, tb], a step or its part before an event at tb. The end's
     /// tension is a candidate; a maximum inside, bracketed by the tension's rate rising at
-    /// ta and falling at tb (or, before an event, rising at ta), is refined by golden
-    /// section on the dense output, unless the Hermite cubic through the two ends says it
-    /// cannot beat nine tenths of the peak so far. No part of a step past an event is read.
+    /// ta and falling at tb (or, before an event, rising at ta and not still rising into
+    /// the event: [`rises_into`]), is refined by golden section on the dense output, unless
+    /// the Hermite cubic through the two ends says it cannot beat nine tenths of the peak
+    /// so far. No part of a step past an event is read.
     fn track_peak_tension(
         &mut self,
         ta: f64,
@@ -903,8 +909,13 @@ impl<'a> Run<'a> {
             };
             let (fb, db) = match ends {
                 Some(e) => e[k],
-                // Before an event: the old mode's tension there, its rate unknown.
-                None => (tension(tb), f64::NAN),
+                // Before an event: the old mode's tension there, its rate unknown (NaN)
+                // unless the tension still rises into the event (any positive rate).
+                None => {
+                    let fb = tension(tb);
+                    let rising = da > 0.0 && rises_into(&mut tension, ta, tb, fb, 1e-7 * h);
+                    (fb, if rising { f64::INFINITY } else { f64::NAN })
+                }
             };
             let mut best = if fb > fa { (tb, fb) } else { (ta, fa) };
             if da > 0.0 && (db < 0.0 || db.is_nan()) {
@@ -1005,6 +1016,15 @@ impl<'a> Run<'a> {
             departed_momentum: self.departed,
         }
     }
+}
+
+/// Whether `tension` still rises into the end `tb` of [ta, tb], where it is `fb`: lower one
+/// search tolerance `tol` before it (an event's end, whose rate the step does not have).
+/// Rising there as at ta, the part of a step before an event is a step rising at both
+/// ends, which is not searched: the end is its peak (docs/model.md 10).
+fn rises_into(tension: &mut impl FnMut(f64) -> f64, ta: f64, tb: f64, fb: f64, tol: f64) -> bool {
+    let before = tb - tol;
+    before > ta && tension(before) < fb
 }
 
 /// What happens at a scheduled time.
