@@ -3,6 +3,7 @@
 
 use crate::dynamics::{self, Discrete, Snapshot};
 use crate::frames::{decelerator_euler_from_dcm, euler_from_dcm, euler_rates, Vec3};
+use crate::math;
 use crate::mode::Lifecycle;
 use crate::model::Model;
 use crate::units::Dimension;
@@ -183,9 +184,9 @@ fn current_stage<'a>(r: &'a Row) -> Option<&'a crate::inflation::StageRun> {
     (stage > 0).then(|| &r.disc.decelerators[r.k].inflation.stages[stage - 1])
 }
 
-/// Flight-path angle and heading of a velocity (0 at rest).
+/// Flight-path angle and heading of a velocity (0 at rest), with the evaluation's atan2.
 fn flight_path(v: &Vec3) -> (f64, f64) {
-    (v.z.atan2(v.x.hypot(v.y)), v.y.atan2(v.x))
+    (math::atan2(v.z, v.x.hypot(v.y)), math::atan2(v.y, v.x))
 }
 
 /// The roll angle the forebody's tables were read at: |φi| for a mirror-symmetric body.
