@@ -616,12 +616,22 @@ fn area_tension_rate(model: &Model, disc: &Discrete, k: usize, t: f64, y: &[f64]
     if disc.decelerators[k].lifecycle != Lifecycle::Attached || area.rate == 0.0 || e.tension == 0.0 {
         return 0.0;
     }
-    let eps = 1e-6 * (1.0 + t.abs());
-    let tension = |s: f64| tether_only(model, disc, s, y, k).tension;
-    let explicit = (tension(t + eps) - tension(t - eps)) / (2.0 * eps);
     let c = Body::read(y, state::decelerator(k)).attitude;
     let axis = Vec3::new(c[(0, 0)], c[(0, 1)], c[(0, 2)]);
-    explicit + e.spring.stiffness * e.direction.dot(&axis) * d.geometry(area).confluence_rate
+    explicit_tension_rate(model, disc, k, t, y)
+        + e.spring.stiffness * e.direction.dot(&axis) * d.geometry(area).confluence_rate
+}
+
+/// ∂T/∂t at a fixed state for [`area_tension_rate`]: a central difference whose two
+/// evaluations share the bodies and the air at the canopy (the state is the same); out
+/// of line, so the steps whose area holds carry none of it.
+#[inline(never)]
+fn explicit_tension_rate(model: &Model, disc: &Discrete, k: usize, t: f64, y: &[f64]) -> f64 {
+    let eps = 1e-6 * (1.0 + t.abs());
+    let (fore, dec) = (Body::read(y, state::FOREBODY), Body::read(y, state::decelerator(k)));
+    let air = us1962(model.air_altitude(dec.position.z));
+    let tension = |s: f64| attached_tether(model, disc, s, &fore, &dec, air, k).tension;
+    (tension(t + eps) - tension(t - eps)) / (2.0 * eps)
 }
 
 #[inline]
@@ -640,18 +650,33 @@ pub fn tether_only(model: &Model, disc: &Discrete, t: f64, y: &[f64], k: usize) 
         }
         Lifecycle::Attached | Lifecycle::Free => {}
     }
-    let geometry = d.geometry(disc.area(d, k, t));
-    let z = dec.position.z;
-    // Outside the atmosphere the derivative fails anyway; here the real mass stands in.
-    let m_long = us1962(model.air_altitude(z))
-        .map(|air| added_mass(model, d, &geometry, &air, z, dec.velocity.z))
-        .map_or(0.0, |a| a.longitudinal);
-    let mut te =
-        tether_eval(d, disc.forebody.mass, disc.decelerators[k].tether, &fore, &dec, &geometry, d.mass() + m_long);
+    let air = us1962(model.air_altitude(dec.position.z));
+    let mut te = attached_tether(model, disc, t, &fore, &dec, air, k);
     if disc.decelerators[k].lifecycle == Lifecycle::Free {
         te.tension = 0.0;
     }
     te
+}
+
+/// [`tether_only`] of a decelerator that is a body, from its bodies and the air at its
+/// altitude (None outside the atmosphere: the derivative fails there anyway; here the
+/// real mass stands in for the added mass).
+#[inline(always)]
+fn attached_tether(
+    model: &Model,
+    disc: &Discrete,
+    t: f64,
+    fore: &Body,
+    dec: &Body,
+    air: Option<AirState>,
+    k: usize,
+) -> TetherEval {
+    let d = &model.decelerators[k];
+    let geometry = d.geometry(disc.area(d, k, t));
+    let z = dec.position.z;
+    let m_long =
+        air.map(|air| added_mass(model, d, &geometry, &air, z, dec.velocity.z)).map_or(0.0, |a| a.longitudinal);
+    tether_eval(d, disc.forebody.mass, disc.decelerators[k].tether, fore, dec, &geometry, d.mass() + m_long)
 }
 
 /// Total mechanical energy: kinetic (every body, translation about the c.g. and rotation),
