@@ -790,19 +790,25 @@ mod tests {
         }
     }
 
+    /// The methods whose dense output is fitted only when asked.
+    const LAZY_METHODS: [Method; 2] =
+        [Method::DormandPrince54 { rtol: 1e-9, h_max: f64::INFINITY, h_init: 0.0 }, Method::Rk4 { h: 0.01 }];
+
+    /// An eager and a lazy integrator of `method`, both started on Kepler's orbit (e = 0.5).
+    fn eager_and_lazy_on_kepler(method: Method) -> (Integrator, Integrator) {
+        let (mut eager, mut lazy) = (Integrator::new(method, vec![1e-9; 4]), Integrator::new(method, vec![1e-9; 4]));
+        lazy.set_lazy_dense(true);
+        eager.init(&Kepler, 0.0, &kepler_exact(0.5, 0.0)).unwrap();
+        lazy.init(&Kepler, 0.0, &kepler_exact(0.5, 0.0)).unwrap();
+        (eager, lazy)
+    }
+
     #[test]
     fn lazy_dense_output_is_the_eager_one() {
         // Dormand–Prince and RK4 fit a step's dense output only when asked: Kepler, asked
         // in every third step, gives the same steps and bitwise the same dense values.
-        let e = 0.5;
-        for method in
-            [Method::DormandPrince54 { rtol: 1e-9, h_max: f64::INFINITY, h_init: 0.0 }, Method::Rk4 { h: 0.01 }]
-        {
-            let (mut eager, mut lazy) =
-                (Integrator::new(method, vec![1e-9; 4]), Integrator::new(method, vec![1e-9; 4]));
-            lazy.set_lazy_dense(true);
-            eager.init(&Kepler, 0.0, &kepler_exact(e, 0.0)).unwrap();
-            lazy.init(&Kepler, 0.0, &kepler_exact(e, 0.0)).unwrap();
+        for method in LAZY_METHODS {
+            let (mut eager, mut lazy) = eager_and_lazy_on_kepler(method);
             let (mut a, mut b) = ([0.0; 4], [0.0; 4]);
             for n in 0.. {
                 let r = eager.step(&Kepler, 2.0 * PI).unwrap();
@@ -832,16 +838,9 @@ mod tests {
         // `dense_once` on a lazy step (Dormand–Prince computes it from the stages, unfitted)
         // gives the bits of an eager integrator's `dense`, inside the step and at its ends;
         // and the step can still be fitted and read after it (the same bits again).
-        let e = 0.5;
         let bits = |v: [f64; 4]| v.map(f64::to_bits);
-        for method in
-            [Method::DormandPrince54 { rtol: 1e-9, h_max: f64::INFINITY, h_init: 0.0 }, Method::Rk4 { h: 0.01 }]
-        {
-            let (mut eager, mut lazy) =
-                (Integrator::new(method, vec![1e-9; 4]), Integrator::new(method, vec![1e-9; 4]));
-            lazy.set_lazy_dense(true);
-            eager.init(&Kepler, 0.0, &kepler_exact(e, 0.0)).unwrap();
-            lazy.init(&Kepler, 0.0, &kepler_exact(e, 0.0)).unwrap();
+        for method in LAZY_METHODS {
+            let (mut eager, mut lazy) = eager_and_lazy_on_kepler(method);
             let (mut a, mut b) = ([0.0; 4], [0.0; 4]);
             for n in 0.. {
                 let r = eager.step(&Kepler, 2.0 * PI).unwrap();
