@@ -13,7 +13,10 @@
 // The published coefficients keep all their digits (the compiler rounds them).
 #![allow(clippy::excessive_precision)]
 
-use super::{eval, first_non_finite, h_min, plan, Core, IntegrateError, OdeSystem, StepReport, Stepper};
+use super::{
+    eval, first_non_finite, h_min, hermite_terms, hermite_value, plan, Core, IntegrateError, OdeSystem, StepReport,
+    Stepper,
+};
 
 // The nodes c_i (c12 = c13 = 1) and, below, the tableau a_ij, weights b_i, error weights
 // (b − b̂₃: `BHH`, b − b̂₅: `ER`) and dense-output weights d_ij, as published by Hairer.
@@ -508,10 +511,9 @@ impl Stepper for Dop853 {
         let [c4, c5, c6, c7] = &self.cont;
         for (i, o) in out.iter_mut().enumerate() {
             let d = core.y[i] - core.y_prev[i];
-            let r3 = h * core.f_prev[i] - d;
-            let r4 = d - h * core.f[i] - r3;
+            let (r3, r4) = hermite_terms(d, core.f_prev[i], core.f[i], h);
             let tail = c4[i] + th * (c5[i] + th1 * (c6[i] + th * c7[i]));
-            *o = core.y_prev[i] + th * (d + th1 * (r3 + th * (r4 + th1 * tail)));
+            *o = hermite_value(core.y_prev[i], d, r3, r4, tail, th, th1);
         }
     }
 

@@ -2,7 +2,10 @@
 //! Hairer's PI step-size control and initial-step heuristic, and the 4th-order continuous
 //! extension of Hairer's DOPRI5 (Shampine 1986).
 
-use super::{eval, first_non_finite, h_min, plan, Core, Hermite, IntegrateError, OdeSystem, StepReport, Stepper};
+use super::{
+    eval, first_non_finite, h_min, hermite_terms, hermite_value, plan, Core, Hermite, IntegrateError, OdeSystem,
+    StepReport, Stepper,
+};
 
 // Dormand–Prince 5(4) tableau (Hairer, Nørsett & Wanner, Solving ODEs I, Table II.5.2).
 const C2: f64 = 1.0 / 5.0;
@@ -355,9 +358,8 @@ fn dense_unfitted(out: &mut [f64], y: [&[f64]; 2], k: [&[f64]; 6], h: [f64; 2], 
     for i in 0..n {
         let q = h[0] * weighted_sum(&[D1, D3, D4, D5, D6, D7], &k, i);
         let d = y1[i] - y0[i];
-        let c3 = h[1] * f0[i] - d;
-        let r4 = d - h[1] * f1[i] - c3;
-        out[i] = y0[i] + th * (d + th1 * (c3 + th * (r4 + th1 * q)));
+        let (r3, r4) = hermite_terms(d, f0[i], f1[i], h[1]);
+        out[i] = hermite_value(y0[i], d, r3, r4, q, th, th1);
     }
 }
 

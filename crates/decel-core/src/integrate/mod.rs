@@ -293,9 +293,24 @@ impl Hermite {
         let (y0, delta, r3, r4, q) = (&y0[..n], &self.delta[..n], &self.r3[..n], &self.r4[..n], &self.q[..n]);
         let th1 = 1.0 - th;
         for i in 0..n {
-            out[i] = y0[i] + th * (delta[i] + th1 * (r3[i] + th * (r4[i] + th1 * q[i])));
+            out[i] = hermite_value(y0[i], delta[i], r3[i], r4[i], q[i], th, th1);
         }
     }
+}
+
+/// One component's r3 and r4 of the cubic Hermite over a step of h, from Δ = y1 − y0 and
+/// the slopes f0, f1 at its ends (shared by every method's dense output, so the same bits).
+#[inline(always)]
+fn hermite_terms(d: f64, f0: f64, f1: f64, h: f64) -> (f64, f64) {
+    let r3 = h * f0 - d;
+    (r3, d - h * f1 - r3)
+}
+
+/// One component of the interpolant at θ (θ1 = 1 − θ) in Hairer's nested form, with the
+/// method's higher-order correction `q` (0 for the cubic).
+#[inline(always)]
+fn hermite_value(y0: f64, d: f64, r3: f64, r4: f64, q: f64, th: f64, th1: f64) -> f64 {
+    y0 + th * (d + th1 * (r3 + th * (r4 + th1 * q)))
 }
 
 /// [`Hermite::fit`]: Δ, r3, r4 from [y0, f0, y1, f1]. Separate `&mut` parameters of a
@@ -309,10 +324,8 @@ fn hermite_fit(delta: &mut [f64], r3: &mut [f64], r4: &mut [f64], from: [&[f64];
     assert!(y0.len() == n && f0.len() == n && y1.len() == n && f1.len() == n);
     for i in 0..n {
         let d = y1[i] - y0[i];
-        let c3 = h * f0[i] - d;
         delta[i] = d;
-        r3[i] = c3;
-        r4[i] = d - h * f1[i] - c3;
+        (r3[i], r4[i]) = hermite_terms(d, f0[i], f1[i], h);
     }
 }
 
