@@ -2,6 +2,8 @@
 //! Hairer's PI step-size control and initial-step heuristic, and the 4th-order continuous
 //! extension of Hairer's DOPRI5 (Shampine 1986).
 
+use std::array::from_fn;
+
 use super::{
     eval, first_non_finite, h_min, hermite_terms, hermite_value, plan, Core, Hermite, IntegrateError, OdeSystem,
     StepReport, Stepper,
@@ -325,42 +327,98 @@ impl Stepper for Dopri5 {
     }
 }
 
+/// The width of the blocks the stage loops work in: eight f64, two AVX2 vectors (a
+/// narrower target splits them).
+const LANES: usize = 8;
+
+/// `*out = body` on blocks of LANES components covering `out`, the last moved back to end
+/// at its end (overlapping the one before when LANES does not divide the length), or of
+/// one component when `out` is shorter than LANES; in `body`, `b(s)` is a slice's block at
+/// the same place, by value. Each block is straight-line code the compiler vectorises
+/// without the overlap checks and the scalar tail of a plain loop (the moved last block
+/// also keeps it from vectorising across blocks). The kernels compute each output
+/// component from inputs they do not write, so a component computed twice gets the same
+/// bits twice. A macro, so that the body is inlined (a closure called from two places is
+/// not).
+macro_rules! for_blocks {
+    ($out:expr, |$b:ident| $body:expr) => {{
+        let out: &mut [f64] = $out;
+        let n = out.len();
+        if n < LANES {
+            for i in 0..n {
+                let $b = |s: &[f64]| [s[i]];
+                let [v] = $body;
+                out[i] = v;
+            }
+        } else {
+            for c in 0..n.div_ceil(LANES) {
+                let i = (c * LANES).min(n - LANES);
+                let $b = |s: &[f64]| *s[i..].first_chunk::<LANES>().expect("as long as out");
+                *out[i..].first_chunk_mut::<LANES>().expect("i <= n - LANES") = $body;
+            }
+        }
+    }};
+}
+
+/// Σⱼ a[j]·k[j] on the block `b` reads, each component's sum taken left to right.
+#[inline(always)]
+fn weighted_block<const N: usize, const W: usize>(
+    a: &[f64; N],
+    k: &[&[f64]; N],
+    b: impl Fn(&[f64]) -> [f64; W],
+) -> [f64; W] {
+    let mut s = b(k[0]);
+    for x in &mut s {
+        *x *= a[0];
+    }
+    for j in 1..N {
+        let kj = b(k[j]);
+        for l in 0..W {
+            s[l] += a[j] * kj[l];
+        }
+    }
+    s
+}
+
 /// `out = y + h·Σⱼ a[j]·k[j]`, each component's sum taken left to right as the tableau's
-/// rows are written. The lengths are checked once up front, so the loop has no bounds
-/// checks and the compiler vectorises it (2 components per instruction; same rounding).
+/// rows are written, in blocks ([`for_blocks!`]; same rounding).
 #[inline(always)]
 fn combine<const N: usize>(out: &mut [f64], y: &[f64], h: f64, a: [f64; N], k: [&[f64]; N]) {
     assert!(all_of_length(&k, out.len()) && y.len() == out.len());
-    for (i, (o, y)) in out.iter_mut().zip(y).enumerate() {
-        *o = y + h * weighted_sum(&a, &k, i);
-    }
+    for_blocks!(out, |b| {
+        let (s, y) = (weighted_block(&a, &k, b), b(y));
+        from_fn(|l| y[l] + h * s[l])
+    });
 }
 
 /// `out = h·Σⱼ a[j]·k[j]`, as [`combine`].
 #[inline(always)]
 fn weigh<const N: usize>(out: &mut [f64], h: f64, a: [f64; N], k: [&[f64]; N]) {
     assert!(all_of_length(&k, out.len()));
-    for (i, o) in out.iter_mut().enumerate() {
-        *o = h * weighted_sum(&a, &k, i);
-    }
+    for_blocks!(out, |b| {
+        let s = weighted_block(&a, &k, b);
+        from_fn(|l| h * s[l])
+    });
 }
 
 /// The dense output at `th` of a step from y0 to y1 with stages k (k1 = f0 … k7 = f1) and
 /// h = [the step's h, t − t_prev]: [`weigh`]'s correction, `hermite_fit`'s Δ, r3, r4 and
-/// `Hermite::eval`'s nesting, operation for operation (so the same bits), in one loop.
+/// `Hermite::eval`'s nesting, operation for operation (so the same bits), in one pass.
 #[inline(never)]
 fn dense_unfitted(out: &mut [f64], y: [&[f64]; 2], k: [&[f64]; 6], h: [f64; 2], th: f64) {
     let n = out.len();
     let [y0, y1] = y;
     assert!(y0.len() == n && y1.len() == n && all_of_length(&k, n));
-    let (f0, f1) = (k[0], k[5]);
     let th1 = 1.0 - th;
-    for i in 0..n {
-        let q = h[0] * weighted_sum(&[D1, D3, D4, D5, D6, D7], &k, i);
-        let d = y1[i] - y0[i];
-        let (r3, r4) = hermite_terms(d, f0[i], f1[i], h[1]);
-        out[i] = hermite_value(y0[i], d, r3, r4, q, th, th1);
-    }
+    for_blocks!(out, |b| {
+        let s = weighted_block(&[D1, D3, D4, D5, D6, D7], &k, b);
+        let (y0, y1, f0, f1) = (b(y0), b(y1), b(k[0]), b(k[5]));
+        from_fn(|l| {
+            let d = y1[l] - y0[l];
+            let (r3, r4) = hermite_terms(d, f0[l], f1[l], h[1]);
+            hermite_value(y0[l], d, r3, r4, h[0] * s[l], th, th1)
+        })
+    });
 }
 
 #[inline(always)]
@@ -368,32 +426,25 @@ fn all_of_length<const N: usize>(k: &[&[f64]; N], n: usize) -> bool {
     k.iter().all(|k| k.len() == n)
 }
 
-/// Σⱼ a[j]·k[j][i], left to right.
-#[inline(always)]
-fn weighted_sum<const N: usize>(a: &[f64; N], k: &[&[f64]; N], i: usize) -> f64 {
-    let mut s = a[0] * k[0][i];
-    for j in 1..N {
-        s += a[j] * k[j][i];
-    }
-    s
-}
-
 /// Hairer's RMS norm of the error estimate h·Σ eⱼkⱼ, each component over its scale
-/// atol + rtol·max(|y|, |y₁|). The scaled components go to `scaled` in one vectorised
-/// pass, then are summed in order (the rounding of a plain loop). Not finite when y₁ or
-/// k7 has a component that is not: k7's enters the estimate, and 0·y₁ (±0 for a finite
-/// y₁, NaN otherwise) is added to each, so no separate scan is needed.
+/// atol + rtol·max(|y|, |y₁|). The scaled components go to `scaled` in blocks
+/// ([`for_blocks!`]), then are summed in order (the rounding of a plain loop). Not finite
+/// when y₁ or k7 has a component that is not: k7's enters the estimate, and 0·y₁ (±0 for
+/// a finite y₁, NaN otherwise) is added to each, so no separate scan is needed.
 #[inline(always)]
 fn error_norm(scaled: &mut [f64], atol: &[f64], rtol: f64, y: &[f64], y1: &[f64], h: f64, k: [&[f64]; 6]) -> f64 {
     let n = scaled.len();
     assert!(atol.len() == n && y.len() == n && y1.len() == n && all_of_length(&k, n));
     let e = [E1, E3, E4, E5, E6, E7];
-    for i in 0..n {
-        let (a, b) = (y[i].abs(), y1[i].abs());
-        // max(a, b) for the finite a (a NaN b gives NaN, as it should here).
-        let scale = atol[i] + rtol * if a > b { a } else { b };
-        scaled[i] = h * weighted_sum(&e, &k, i) / scale + 0.0 * y1[i];
-    }
+    for_blocks!(&mut *scaled, |b| {
+        let (s, y, y1, atol) = (weighted_block(&e, &k, b), b(y), b(y1), b(atol));
+        from_fn(|l| {
+            let (a, c) = (y[l].abs(), y1[l].abs());
+            // max(a, c) for the finite a (a NaN c gives NaN, as it should here).
+            let scale = atol[l] + rtol * if a > c { a } else { c };
+            h * s[l] / scale + 0.0 * y1[l]
+        })
+    });
     let sum: f64 = scaled.iter().fold(0.0, |s, q| s + q.powi(2));
     (sum / n as f64).sqrt()
 }
@@ -401,7 +452,78 @@ fn error_norm(scaled: &mut [f64], atol: &[f64], rtol: f64, y: &[f64], y1: &[f64]
 #[cfg(test)]
 mod tests {
     use super::super::testkit::*;
+    use super::super::{hermite_terms, hermite_value};
+    use super::*;
     use std::f64::consts::PI;
+
+    /// `n` numbers of both signs over six decades, every seventh an exact zero (a fixed LCG).
+    fn numbers(n: usize, seed: u64) -> Vec<f64> {
+        let mut x = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        (0..n)
+            .map(|i| {
+                x = x.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                let u = (x >> 11) as f64 / (1u64 << 53) as f64;
+                if i % 7 == 3 { 0.0 } else { (2.0 * u - 1.0) * 10f64.powi((x % 7) as i32 - 3) }
+            })
+            .collect()
+    }
+
+    /// Σⱼ a[j]·k[j][i] as a plain loop writes it, left to right.
+    fn plain_sum(a: &[f64], k: &[&[f64]], i: usize) -> f64 {
+        a.iter().zip(k).skip(1).fold(a[0] * k[0][i], |s, (a, k)| s + a * k[i])
+    }
+
+    fn bits(v: &[f64]) -> Vec<u64> {
+        v.iter().map(|x| x.to_bits()).collect()
+    }
+
+    #[test]
+    fn the_block_kernels_give_a_plain_loops_bits_at_every_length() {
+        // Lengths below LANES (one component at a time), whole blocks, and a last block
+        // moved back over the one before (26: the sample; 39: two canopies). The outputs
+        // start as NaN, so a component left unwritten, written from a neighbour's inputs
+        // or summed in another order shows in the bits.
+        for n in [1, 2, 7, 8, 9, 13, 15, 16, 17, 26, 39, 64] {
+            let v: Vec<Vec<f64>> = (0..9).map(|s| numbers(n, s + 10 * n as u64)).collect();
+            let k: [&[f64]; 6] = from_fn(|j| &v[j][..]);
+            let (y, y1) = (&v[6][..], &v[7][..]);
+            let atol: Vec<f64> = v[8].iter().map(|x| x.abs() + 1e-9).collect();
+            let (h, rtol, th) = (0.37, 1e-8, 0.61);
+            let a = [A61, A62, A63, A64, A65];
+            let mut out = vec![f64::NAN; n];
+            combine(&mut out, y, h, a, [k[0], k[1], k[2], k[3], k[4]]);
+            let want: Vec<f64> = (0..n).map(|i| y[i] + h * plain_sum(&a, &k[..5], i)).collect();
+            assert_eq!(bits(&out), bits(&want), "combine, n = {n}");
+
+            let d = [D1, D3, D4, D5, D6, D7];
+            out.fill(f64::NAN);
+            weigh(&mut out, h, d, k);
+            let want: Vec<f64> = (0..n).map(|i| h * plain_sum(&d, &k, i)).collect();
+            assert_eq!(bits(&out), bits(&want), "weigh, n = {n}");
+
+            out.fill(f64::NAN);
+            dense_unfitted(&mut out, [y, y1], k, [h, 0.9 * h], th);
+            let want: Vec<f64> = (0..n)
+                .map(|i| {
+                    let q = h * plain_sum(&d, &k, i);
+                    let dl = y1[i] - y[i];
+                    let (r3, r4) = hermite_terms(dl, k[0][i], k[5][i], 0.9 * h);
+                    hermite_value(y[i], dl, r3, r4, q, th, 1.0 - th)
+                })
+                .collect();
+            assert_eq!(bits(&out), bits(&want), "dense_unfitted, n = {n}");
+
+            out.fill(f64::NAN);
+            let norm = error_norm(&mut out, &atol, rtol, y, y1, h, k);
+            let e = [E1, E3, E4, E5, E6, E7];
+            let want: Vec<f64> = (0..n)
+                .map(|i| h * plain_sum(&e, &k, i) / (atol[i] + rtol * y[i].abs().max(y1[i].abs())))
+                .collect();
+            assert_eq!(bits(&out), bits(&want), "error_norm's components, n = {n}");
+            let sum = want.iter().fold(0.0, |s, q| s + q * q);
+            assert_eq!(norm.to_bits(), (sum / n as f64).sqrt().to_bits(), "error_norm, n = {n}");
+        }
+    }
 
     #[test]
     fn dp5_fixed_step_is_order_5_and_so_is_its_dense_output() {

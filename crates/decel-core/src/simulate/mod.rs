@@ -366,7 +366,10 @@ impl<'a> Run<'a> {
     }
 
     /// [`Run::record`]; `same_modes` when the modes are those of the last row recorded
-    /// ([`Run::modes_recorded`]), so the row need not compare them.
+    /// ([`Run::modes_recorded`]), so the row need not compare them. Out of line with
+    /// `rows::sample` in it: left to the compiler, the split moves with unrelated changes
+    /// (snatch cycles: 76 k instructions a run).
+    #[inline(never)]
     fn record_row(&mut self, t: f64, y: &[f64], same_modes: bool) -> Result<(), RunError> {
         let sample = rows::sample(self.model, &self.sys.disc, t, y)?;
         self.tracker.observe(&sample);

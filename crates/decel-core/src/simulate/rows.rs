@@ -137,6 +137,7 @@ pub(crate) struct Sample {
 
 /// The tracked figures of a row's state. Fails as the row's evaluation would (a body outside
 /// the atmosphere model), with the same error.
+#[inline(always)]
 pub(crate) fn sample(model: &Model, disc: &Discrete, t: f64, y: &[f64]) -> Result<Sample, RunError> {
     let in_air = |z: f64| (MIN_ALTITUDE..=MAX_ALTITUDE).contains(&model.air_altitude(z));
     let fore = Body::read(y, state::FOREBODY);
