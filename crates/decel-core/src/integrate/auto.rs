@@ -146,11 +146,11 @@ impl Stepper for Auto {
     /// step over a load the case is run for. Go back to Dormand–Prince, whose steps follow
     /// the ringing until it has decayed to the tolerance; the stiffness test hands over to
     /// Radau again once the steps are held by stability.
-    fn new_law<S: OdeSystem>(&mut self, core: &mut Core, sys: &S) -> Result<(), IntegrateError<S::Error>> {
+    fn new_law<S: OdeSystem>(&mut self, core: &mut Core, sys: &S, law: u64) -> Result<(), IntegrateError<S::Error>> {
         self.stiff = false;
         self.stiff_count = 0;
         self.nonstiff_count = 0;
-        self.explicit.new_law(core, sys)
+        self.explicit.new_law(core, sys, law)
     }
 
     fn h_next(&self) -> f64 {

@@ -5,10 +5,12 @@
 //! Step control: Hairer's error norm `h·E5/√(n(E5 + 0.01·E3))` from the two estimates (E5,
 //! E3 the squared scaled sums), and his controller `h_new = h·clamp(0.9·err^(−1/8), 1/3, 6)`
 //! with no step increase right after a rejection and the initial step of
-//! [`Core::initial_step`] for order 8 (also the first step after a restart on a new law),
-//! with three changes (docs/model.md 10): a rejected step may shrink by 10 (not 3), a step
-//! grows only as far as the larger of its own and the previous step's estimate allows, and
-//! the ramp-up after init or a restart is not capped at 6 while the estimate asks for more.
+//! [`Core::initial_step`] for order 8 (also the first step after a restart on a new law met
+//! for the first time), with four changes (docs/model.md 10): a rejected step may shrink by
+//! 10 (not 3), a step grows only as far as the larger of its own and the previous step's
+//! estimate allows, the ramp-up after init or a restart is not capped at 6 while the
+//! estimate asks for more, and a law met before (the caller's key) starts from the step it
+//! settled at last time.
 
 // The published coefficients keep all their digits (the compiler rounds them).
 #![allow(clippy::excessive_precision)]
@@ -234,7 +236,17 @@ pub(super) struct Dop853 {
     first: bool,
     /// The error estimate of the last accepted step (0 after init or a restart: none).
     err_prev: f64,
+    /// The law in force since the last [`Stepper::new_law`] (the caller's key), and whether
+    /// its phase's settled step is still to be learnt.
+    law: u64,
+    learning: bool,
+    /// Per law, the settled step of its last phase (oldest replaced first).
+    laws: [Option<(u64, f64)>; LAWS],
+    laws_next: usize,
 }
+
+/// How many laws' settled steps are remembered.
+const LAWS: usize = 8;
 
 /// `out = y + h·Σ aⱼ·kⱼ` over the given terms.
 #[inline]
@@ -264,7 +276,36 @@ impl Dop853 {
             h_step: 0.0,
             first: true,
             err_prev: 0.0,
+            law: 0,
+            learning: false,
+            laws: [None; LAWS],
+            laws_next: 0,
         }
+    }
+
+    /// The settled step of `law`'s last phase, if one was learnt.
+    fn remembered(&self, law: u64) -> Option<f64> {
+        self.laws.iter().flatten().find(|(key, _)| *key == law).map(|&(_, h)| h)
+    }
+
+    /// Learn from an accepted step `h` of estimate `err`, grown to `h_new`: once the
+    /// ramp-up has ended, the law's settled step is `h`, shortened if `err` asks for less
+    /// (not grown: the next phase may ask a little less) and learning ends; while ramping
+    /// up, the controller's prediction `h_new` stands in until then (a phase may end first).
+    fn learn(&mut self, h: f64, err: f64, h_new: f64) {
+        let h = if self.first {
+            h_new
+        } else {
+            self.learning = false;
+            h * (SAFETY / err.powf(EXPO)).min(1.0)
+        };
+        let law = self.law;
+        if let Some(slot) = self.laws.iter_mut().flatten().find(|(key, _)| *key == law) {
+            slot.1 = h;
+            return;
+        }
+        self.laws[self.laws_next] = Some((law, h));
+        self.laws_next = (self.laws_next + 1) % LAWS;
     }
 
     fn reject(&mut self, core: &mut Core, rejected: &mut u32, h_new: f64) {
@@ -432,6 +473,8 @@ impl Stepper for Dop853 {
         self.dense_ready = true;
         self.first = true;
         self.err_prev = 0.0;
+        self.learning = false;
+        self.laws = [None; LAWS];
         Ok(())
     }
 
@@ -481,7 +524,11 @@ impl Stepper for Dop853 {
                     self.dense_stages(sys, c, t, y, k1, k13, h)?;
                 }
                 self.h_step = h;
-                let mut h_new = h * self.growth(err, h < h_plan);
+                let clipped = h < h_plan;
+                let mut h_new = h * self.growth(err, clipped);
+                if self.learning && !clipped {
+                    self.learn(h, err, h_new);
+                }
                 if self.last_rejected {
                     h_new = h_new.min(h);
                 }
@@ -527,10 +574,19 @@ impl Stepper for Dop853 {
         self.err_prev = 0.0;
     }
 
-    /// The first step on the new law is Hairer's estimate for it, as at init, longer or
-    /// shorter than the step in use: that step was the old law's (after a slack event the
-    /// taut tether's 1e-3 s, where the slack law's estimate is 4e-2 s and its steps 0.5 s).
-    fn new_law<S: OdeSystem>(&mut self, core: &mut Core, sys: &S) -> Result<(), IntegrateError<S::Error>> {
+    /// The first step on the new law is the step it settled at in its last phase, if it
+    /// had one (no evaluation), else Hairer's estimate for it, as at init: longer or shorter
+    /// than the step in use, which was the old law's (after a slack event the taut tether's
+    /// 1e-3 s, where the slack law's estimate is 4e-2 s and its steps 0.5 s). The estimate
+    /// misses by 3–30 times either way on the snatch cycles (a rejection at each line
+    /// stretch, a ramp-up step in each slack phase); a law's last phase misses by less.
+    fn new_law<S: OdeSystem>(&mut self, core: &mut Core, sys: &S, law: u64) -> Result<(), IntegrateError<S::Error>> {
+        self.law = law;
+        self.learning = true;
+        if let Some(h) = self.remembered(law) {
+            self.h = h;
+            return Ok(());
+        }
         let h = core.initial_step(sys, self.rtol, 8, &mut self.y_stage, &mut self.k[1])?;
         self.h = h;
         Ok(())
@@ -538,6 +594,11 @@ impl Stepper for Dop853 {
 
     fn set_lazy_dense(&mut self, lazy: bool) {
         self.lazy = lazy;
+    }
+
+    fn set_law(&mut self, law: u64) {
+        self.law = law;
+        self.learning = true;
     }
 
     fn prepare_dense<S: OdeSystem>(&mut self, core: &mut Core, sys: &S) -> Result<(), IntegrateError<S::Error>> {
@@ -701,7 +762,7 @@ mod tests {
         let y = it.y().to_vec();
         it.restart(&sys, 1.0, &y).unwrap();
         if bound {
-            it.new_law(&sys).unwrap();
+            it.new_law(&sys, 1).unwrap();
         }
         let r = it.step(&sys, 20.0).unwrap();
         (it, sys, r)
@@ -751,6 +812,49 @@ mod tests {
         let (h, rejected) = steps(true);
         assert!(h[0] >= 2.0 * kept[0] && h[1] > 6.0 * h[0], "{h:?} against {kept:?}");
         assert!(h.len() <= 3 && rejected == 0, "{h:?}, {rejected} rejected");
+    }
+
+    /// Laws switched ω = 1, 300, 1, 300, 1 at t = 1, 1.2, 2, 2.2 (to 3), each a restart on a
+    /// new law keyed by ω when `remember`, by the visit otherwise (no law met twice, the
+    /// behaviour before laws were remembered). Per visit: evaluations, rejections, first step.
+    fn visits(remember: bool) -> Vec<(u64, u64, f64)> {
+        let sys = Switched(std::cell::Cell::new(1.0));
+        let mut it = dop853(1e-10, 1e-10, 2);
+        it.init(&sys, 0.0, &[1.0, 0.0]).unwrap();
+        it.set_law(if remember { 1 } else { 100 });
+        let (laws, ends) = ([1.0, 300.0, 1.0, 300.0, 1.0], [1.0, 1.2, 2.0, 2.2, 3.0]);
+        let mut out = Vec::new();
+        for (visit, (&omega, &end)) in laws.iter().zip(&ends).enumerate() {
+            let c0 = it.counters();
+            if visit > 0 {
+                sys.0.set(omega);
+                let (t, y) = (it.t(), it.y().to_vec());
+                it.restart(&sys, t, &y).unwrap();
+                it.new_law(&sys, if remember { omega as u64 } else { 100 + visit as u64 }).unwrap();
+            }
+            let first = it.step(&sys, end).unwrap();
+            while it.t() < end {
+                it.step(&sys, end).unwrap();
+            }
+            let c = it.counters();
+            out.push((c.rhs_evaluations - c0.rhs_evaluations, c.rejected - c0.rejected, first.t - first.t_prev));
+        }
+        out
+    }
+
+    #[test]
+    fn a_law_met_again_starts_from_the_step_it_settled_at() {
+        // Measured (evaluations, first step) per visit, remembered / not: 60, 2807 either
+        // way for the first visits (nothing is known of a law before it is met), then ω = 1
+        // 46 (0.36, the step it settled at) / 62 (0.021, Hairer's estimate, ramping up), ω =
+        // 300 2866 (4.0e-4) / 2897 (1.6e-5), ω = 1 46 (0.33) / 62 (0.015); no rejection.
+        // Bounds: the first visits the same, each later one fewer evaluations, no rejection.
+        let (with, without) = (visits(true), visits(false));
+        eprintln!("remembered {with:?}\nnot        {without:?}");
+        assert_eq!(with[..2], without[..2]);
+        for v in 2..5 {
+            assert!(with[v].0 < without[v].0 && with[v].1 == 0, "visit {v}: {:?} against {:?}", with[v], without[v]);
+        }
     }
 
     #[test]

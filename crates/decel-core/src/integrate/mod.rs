@@ -347,12 +347,14 @@ trait Stepper {
     /// The step size the next `step` will try (before limiting by `t_limit` and `h_max`).
     fn h_next(&self) -> f64;
     /// After `restart`, when the system's law changed at the restart: bound the next step
-    /// for the new law.
-    fn new_law<S: OdeSystem>(&mut self, _core: &mut Core, _sys: &S) -> Result<(), IntegrateError<S::Error>> {
+    /// for the new law, `law` its key (equal keys, the same law).
+    fn new_law<S: OdeSystem>(&mut self, _core: &mut Core, _sys: &S, _law: u64) -> Result<(), IntegrateError<S::Error>> {
         Ok(())
     }
     /// Compute the dense output of each step only when `prepare_dense` asks for it.
     fn set_lazy_dense(&mut self, _lazy: bool) {}
+    /// After `init`: the key of the law in force (as `new_law` has it).
+    fn set_law(&mut self, _law: u64) {}
     /// Make the dense output of the last accepted step available.
     fn prepare_dense<S: OdeSystem>(&mut self, _core: &mut Core, _sys: &S) -> Result<(), IntegrateError<S::Error>> {
         Ok(())
@@ -552,10 +554,18 @@ impl Integrator {
     }
 
     /// After [`Integrator::restart`] where the system's law changed (a mode switched at
-    /// an event): the next step is the initial-step estimate for the new law, not the old
-    /// law's step in use (one more evaluation; DOP853 only, see docs/model.md 10).
-    pub fn new_law<S: OdeSystem>(&mut self, sys: &S) -> Result<(), IntegrateError<S::Error>> {
-        with_stepper!(&mut self.stepping, s => s.new_law(&mut self.core, sys))
+    /// an event): the next step is for the new law, not the old law's step in use: the step
+    /// that law settled at when last in force, else the initial-step estimate for it (one
+    /// more evaluation). `law` is the caller's key of the law (equal keys, the same law).
+    /// DOP853 only, see docs/model.md 10.
+    pub fn new_law<S: OdeSystem>(&mut self, sys: &S, law: u64) -> Result<(), IntegrateError<S::Error>> {
+        with_stepper!(&mut self.stepping, s => s.new_law(&mut self.core, sys, law))
+    }
+
+    /// After [`Integrator::init`]: the key of the law in force, as [`Integrator::new_law`]
+    /// takes it (DOP853 learns the step each law settles at, docs/model.md 10).
+    pub fn set_law(&mut self, law: u64) {
+        with_stepper!(&mut self.stepping, s => s.set_law(law))
     }
 
     /// Compute each step's dense output only when [`Integrator::prepare_dense`] asks for

@@ -29,7 +29,7 @@ use crate::case::{IntegratorKind, Units};
 use crate::dynamics::{self, Discrete, Probe};
 use crate::error::RunError;
 use crate::frames::{quat_from_dcm, quat_norm, Vec3};
-use crate::inflation::{Inflation, Switch};
+use crate::inflation::{Inflation, Phase, Switch};
 use crate::integrate::{locate_root, IntegrateError, Integrator, Method, OdeSystem};
 use crate::mode::{tether_guard, tether_switch, Lifecycle, TetherMode};
 use crate::model::Model;
@@ -526,6 +526,7 @@ impl<'a> Run<'a> {
             crate::stability::set_tether_modes(model, &mut self.sys.disc, t0, &y0);
         }
         self.integ.init(&self.sys, t0, &y0).map_err(Self::integrate_error)?;
+        self.integ.set_law(law_key(&self.sys.disc));
         self.record(t0, &y0)?;
         self.track_energy();
         self.next_output = 1;
@@ -625,7 +626,7 @@ impl<'a> Run<'a> {
         self.integ.restart(&self.sys, t, y).map_err(Self::integrate_error)?;
         self.refresh_edges()?;
         if new_law {
-            self.integ.new_law(&self.sys).map_err(Self::integrate_error)?;
+            self.integ.new_law(&self.sys, law_key(&self.sys.disc)).map_err(Self::integrate_error)?;
         }
         Ok(())
     }
@@ -1022,6 +1023,30 @@ impl<'a> Run<'a> {
 /// search tolerance `tol` before it (an event's end, whose rate the step does not have).
 /// Rising there as at ta, the part of a step before an event is a step rising at both
 /// ends, which is not searched: the end is its peak (docs/model.md 10).
+/// A key of the laws in force (each decelerator's lifecycle, tether mode and inflation
+/// phase), for the integrator to recognise a law it has stepped on before.
+fn law_key(disc: &Discrete) -> u64 {
+    let mut key = 0u64;
+    for d in &disc.decelerators {
+        let tether = match d.tether {
+            TetherMode::Slack => 0,
+            TetherMode::Taut { line, tether } => 1 + u64::from(line) + 256 * u64::from(tether),
+        };
+        let phase = match d.inflation.phase {
+            Phase::Held => 0,
+            Phase::Growing => 1,
+            Phase::OverInflating => 2,
+            Phase::Returning => 3,
+            Phase::Interval(i) => 4 + i as u64,
+        };
+        let stage = d.inflation.started as u64;
+        for part in [d.lifecycle as u64, tether, phase, stage] {
+            key = key.wrapping_mul(0x100_0000_01b3).wrapping_add(part);
+        }
+    }
+    key
+}
+
 fn rises_into(tension: &mut impl FnMut(f64) -> f64, ta: f64, tb: f64, fb: f64, tol: f64) -> bool {
     let before = tb - tol;
     before > ta && tension(before) < fb
