@@ -586,21 +586,26 @@ fn motion_tension_rate(model: &Model, k: usize, y: &[f64], dydt: &[f64], e: &Tet
     let attach = model.decelerators[k].attach;
     let fore = Body::read(y, state::FOREBODY);
     let dec = Body::read(y, state::decelerator(k));
-    let vec = |v: &[f64], o: usize| Vec3::new(v[o], v[o + 1], v[o + 2]);
-    let (of, od) = (state::FOREBODY, state::decelerator(k));
-    let point = |b: &Body, arm: &Vec3, o: usize| {
-        let (w, wd) = (b.rates, vec(dydt, o + state::RATES));
-        let ct = b.attitude.transpose();
-        let v = b.velocity + ct * w.cross(arm);
-        let a = vec(dydt, o + state::VELOCITY) + ct * (wd.cross(arm) + w.cross(&w.cross(arm)));
-        (v, a)
-    };
     let ap = Vec3::new((e.p2 - dec.position).norm(), 0.0, 0.0);
-    let (v1, a1) = point(&fore, &attach, of);
-    let (v2, a2) = point(&dec, &ap, od);
+    let (v1, a1) = point_motion(&fore, &attach, dydt, state::FOREBODY);
+    let (v2, a2) = point_motion(&dec, &ap, dydt, state::decelerator(k));
     let rel = v1 - v2;
     let accel = e.direction.dot(&(a1 - a2)) + (rel.norm_squared() - e.length_rate * e.length_rate) / e.length;
     e.spring.stiffness * e.length_rate + e.damping * accel
+}
+
+/// The velocity and acceleration in I of the point at `arm` (body axes) of body `b`, whose
+/// state's derivative starts at `dydt[o]`: the centre's plus ω×r and ω̇×r + ω×(ω×r).
+/// Inlined: out of line (a closure), its bodies went through memory, ~100 instructions a
+/// call.
+#[inline(always)]
+fn point_motion(b: &Body, arm: &Vec3, dydt: &[f64], o: usize) -> (Vec3, Vec3) {
+    let vec = |o: usize| Vec3::new(dydt[o], dydt[o + 1], dydt[o + 2]);
+    let (w, wd) = (b.rates, vec(o + state::RATES));
+    let ct = b.attitude.transpose();
+    let v = b.velocity + ct * w.cross(arm);
+    let a = vec(o + state::VELOCITY) + ct * (wd.cross(arm) + w.cross(&w.cross(arm)));
+    (v, a)
 }
 
 /// The part of the tension's rate that [`motion_tension_rate`] holds fixed: while the

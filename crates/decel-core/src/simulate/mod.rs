@@ -112,7 +112,9 @@ struct System<'a> {
 
 impl OdeSystem for System<'_> {
     type Error = RunError;
-    #[inline]
+    /// One copy out of line: `#[inline]` gave each code unit calling it its own, which
+    /// compiled differently (~20 instructions an evaluation apart).
+    #[inline(never)]
     fn rhs(&self, t: f64, y: &[f64], dydt: &mut [f64]) -> Result<(), RunError> {
         dynamics::derivative_probed(self.model, &self.disc, t, y, dydt, &mut self.probe.borrow_mut())?;
         if self.model.run.planar {
@@ -846,13 +848,20 @@ impl<'a> Run<'a> {
     /// Leave the probe of the integrator's current point in the system's: the one its last
     /// evaluation left when that was there (the last stage of an accepted step, a restart),
     /// else taken anew. It is read in place (it holds every tether's evaluation, kilobytes).
+    #[inline]
     fn settle_probe(&mut self) -> Result<(), RunError> {
-        let (t, y) = (self.integ.t(), self.integ.y());
-        let mut p = self.sys.probe.borrow_mut();
-        if !p.is_at(t, y) {
-            dynamics::derivative_probed(self.model, &self.sys.disc, t, y, &mut self.dy, &mut p)?;
+        if self.sys.probe.borrow().is_at(self.integ.t(), self.integ.y()) {
+            return Ok(());
         }
-        Ok(())
+        self.take_probe()
+    }
+
+    /// [`Run::settle_probe`]'s evaluation, out of line: inlined there, the derivative's
+    /// prologue was paid by every settle (about 30 instructions, twice a step).
+    #[inline(never)]
+    fn take_probe(&mut self) -> Result<(), RunError> {
+        let (t, y) = (self.integ.t(), self.integ.y());
+        dynamics::derivative_probed(self.model, &self.sys.disc, t, y, &mut self.dy, &mut self.sys.probe.borrow_mut())
     }
 
     /// Each tether's tension and its rate at the current point, from its probe.
