@@ -46,8 +46,8 @@ fn difference(r: &RunResult, reference: &RunResult) -> f64 {
 /// | case | adaptive | auto | implicit | dop853 |
 /// | --- | --- | --- | --- | --- |
 /// | torque-free 20 s | 5.7e-8 / 5.7e-10 | same | 4.2e-7 / 1.4e-8 | 7.4e-8 / 7.6e-10 |
-/// | snatch cycles | 9.5e-5 / 8.2e-7 | same | 3.4e-5 / 4.3e-6 | 2.3e-5 / 3.9e-7 |
-/// | snatch cycles, gravity | 8.9e-5 / 7.1e-7 | same | 3.5e-5 / 3.8e-6 | 2.2e-5 / 3.2e-7 |
+/// | snatch cycles | 9.5e-5 / 8.2e-7 | same | 3.4e-5 / 4.3e-6 | 1.6e-5 / 4.3e-7 |
+/// | snatch cycles, gravity | 8.9e-5 / 7.1e-7 | same | 3.5e-5 / 3.8e-6 | 1.5e-5 / 2.8e-7 |
 /// | two-mass snatch | 3.6e-8 / 5.2e-10 | same | 2.7e-7 / 1.3e-8 | 5.0e-8 / 8.6e-10 |
 /// | terminal descent | 8.6e-9 / 1.0e-10 | same | 2.9e-8 / 1.1e-9 | 5.2e-8 / 1.5e-9 |
 ///
@@ -93,8 +93,8 @@ fn implicit_and_auto_reproduce_the_adaptive_solution_of_every_verification_case(
 }
 
 /// DOP853 against Dormand–Prince at rtol 1e-10, derivative evaluations (deterministic):
-/// measured torque-free 254 / 770 (3.03 times fewer), snatch cycles 1821 / 4802 (2.64; 9
-/// rejected steps), with gravity 1872 / 4802 (2.57; 12), two-mass snatch 149 / 310 (2.08),
+/// measured torque-free 254 / 770 (3.03 times fewer), snatch cycles 1811 / 4802 (2.65; 10
+/// rejected steps), with gravity 1820 / 4802 (2.64; 12), two-mass snatch 150 / 310 (2.07),
 /// terminal descent 1274 / 1724 (1.35; 15). Before a law met again started from the step
 /// it settled at (docs/model.md 10): 254, 1925 (13 rejected), 1925, 165, 1274. Keeping the
 /// taut step after a slack event
@@ -104,9 +104,9 @@ fn implicit_and_auto_reproduce_the_adaptive_solution_of_every_verification_case(
 /// uncapped ramp-up): 254, 2355 (34 rejected), 2400, 186, 1286 (19). The counts move by a
 /// few per cent with the rounding of a single step (the terminal descent 1190–1286 between
 /// two codings of the same controller): over rtol 0.7–1.4e-10 the sums are torque-free
-/// 2.97, snatch cycles 2.60 (each of the eight 2.52 or more; 2.46 before the law memory,
-/// 2.29 keeping the taut step, 2.02 before that), with gravity 2.61 (2.52), two-mass snatch
-/// 1.99 (each 1.83 or more; 1.80 before), terminal descent 1.40.
+/// 2.97, snatch cycles 2.64 (each of the eight 2.56 or more; 2.46 before the law memory,
+/// 2.29 keeping the taut step, 2.02 before that), with gravity 2.63 (2.54), two-mass snatch
+/// 1.97 (each 1.82 or more; 1.80 before), terminal descent 1.40.
 /// The issue asks for 3 times; what limits each case (docs/model.md 10): an oscillation at
 /// rtol 1e-10 gives at most 4.3 times (3.5 with the dense output read in every step, as the
 /// two-mass snatch's rows do; `dop853.rs`
@@ -134,7 +134,7 @@ fn dop853_needs_fewer_evaluations_than_adaptive_at_tight_tolerances() {
         assert!(a as f64 >= fewer * d as f64, "{name}: dop853 {d}, adaptive {a}");
         if name.starts_with("snatch") {
             // 70 before the restart bound (each line stretch cut the slack phase's step by
-            // 3 up to six times), 34 with Hairer's controller, 13 before the law memory, 9
+            // 3 up to six times), 34 with Hairer's controller, 13 before the law memory, 10
             // and 12 now.
             assert!(rejected <= 20, "{name}: {rejected} rejected steps");
         }

@@ -9,8 +9,8 @@
 //! for the first time), with four changes (docs/model.md 10): a rejected step may shrink by
 //! 10 (not 3), a step grows only as far as the larger of its own and the previous step's
 //! estimate allows, the ramp-up after init or a restart is not capped at 6 while the
-//! estimate asks for more, and a law met before (the caller's key) starts from the step it
-//! settled at last time.
+//! estimate asks for more, and a law met before (the caller's key) starts from the step its
+//! kind of phase settled at last time.
 
 // The published coefficients keep all their digits (the compiler rounds them).
 #![allow(clippy::excessive_precision)]
@@ -236,17 +236,32 @@ pub(super) struct Dop853 {
     first: bool,
     /// The error estimate of the last accepted step (0 after init or a restart: none).
     err_prev: f64,
-    /// The law in force since the last [`Stepper::new_law`] (the caller's key), and whether
-    /// its phase's settled step is still to be learnt.
+    /// The law in force since the last [`Stepper::new_law`] (the caller's key), Hairer's
+    /// estimate at its start, the kind it started from, whether its phase's settled step
+    /// is still to be learnt, whether no step of the phase was accepted yet, and whether its
+    /// first trial was rejected (the kind missed: the phase is of a new kind).
     law: u64,
+    estimate: f64,
+    kind: Option<usize>,
     learning: bool,
-    /// Per law, the settled step of its last phase (oldest replaced first).
-    laws: [Option<(u64, f64)>; LAWS],
-    laws_next: usize,
+    fresh: bool,
+    missed: bool,
+    /// The kinds of phase met (oldest replaced first).
+    kinds: [Option<Kind>; KINDS],
+    kinds_next: usize,
 }
 
-/// How many laws' settled steps are remembered.
-const LAWS: usize = 8;
+/// A kind of phase of a law: its key, Hairer's estimate at the phase's start (the kinds of
+/// one law are told apart by it) and the step its last phase settled at.
+#[derive(Clone, Copy)]
+struct Kind {
+    law: u64,
+    estimate: f64,
+    step: f64,
+}
+
+/// How many kinds of phase are remembered.
+const KINDS: usize = 8;
 
 /// `out = y + h·Σ aⱼ·kⱼ` over the given terms.
 #[inline]
@@ -277,40 +292,69 @@ impl Dop853 {
             first: true,
             err_prev: 0.0,
             law: 0,
+            estimate: 0.0,
+            kind: None,
             learning: false,
-            laws: [None; LAWS],
-            laws_next: 0,
+            fresh: false,
+            missed: false,
+            kinds: [None; KINDS],
+            kinds_next: 0,
         }
     }
 
-    /// The settled step of `law`'s last phase, if one was learnt.
-    fn remembered(&self, law: u64) -> Option<f64> {
-        self.laws.iter().flatten().find(|(key, _)| *key == law).map(|&(_, h)| h)
+    /// The kind of `law` whose estimate is nearest `estimate` (by ratio), if any was met.
+    fn nearest_kind(&self, law: u64, estimate: f64) -> Option<usize> {
+        let distance = |k: &Kind| (k.estimate / estimate).ln().abs();
+        (0..KINDS)
+            .filter_map(|i| self.kinds[i].filter(|k| k.law == law).map(|k| (i, distance(&k))))
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .map(|(i, _)| i)
+    }
+
+    /// A new phase on `law` from Hairer's `estimate` for it: learn its settled step.
+    fn start_phase(&mut self, law: u64, estimate: f64) {
+        self.law = law;
+        self.estimate = estimate;
+        self.kind = self.nearest_kind(law, estimate);
+        self.learning = true;
+        self.fresh = true;
+        self.missed = false;
     }
 
     /// Learn from an accepted step `h` of estimate `err`, grown to `h_new`: once the
     /// ramp-up has ended, the law's settled step is `h`, shortened if `err` asks for less
     /// (not grown: the next phase may ask a little less) and learning ends; while ramping
     /// up, the controller's prediction `h_new` stands in until then (a phase may end first).
+    /// The phase's kind is the one it started from unless that kind missed (its first
+    /// trial was rejected) or none was known: then it is a new kind, with this estimate.
     fn learn(&mut self, h: f64, err: f64, h_new: f64) {
-        let h = if self.first {
+        self.fresh = false;
+        let step = if self.first {
             h_new
         } else {
             self.learning = false;
             h * (SAFETY / err.powf(EXPO)).min(1.0)
         };
-        let law = self.law;
-        if let Some(slot) = self.laws.iter_mut().flatten().find(|(key, _)| *key == law) {
-            slot.1 = h;
-            return;
+        match self.kind {
+            Some(i) if !self.missed => {
+                if let Some(kind) = self.kinds[i].as_mut() {
+                    kind.step = step;
+                }
+            }
+            _ => {
+                let i = self.kinds_next;
+                self.kinds[i] = Some(Kind { law: self.law, estimate: self.estimate, step });
+                self.kinds_next = (i + 1) % KINDS;
+                self.kind = Some(i);
+                self.missed = false;
+            }
         }
-        self.laws[self.laws_next] = Some((law, h));
-        self.laws_next = (self.laws_next + 1) % LAWS;
     }
 
     fn reject(&mut self, core: &mut Core, rejected: &mut u32, h_new: f64) {
         *rejected += 1;
         core.counters.rejected += 1;
+        self.missed |= self.fresh;
         self.last_rejected = true;
         self.h = h_new;
     }
@@ -474,7 +518,8 @@ impl Stepper for Dop853 {
         self.first = true;
         self.err_prev = 0.0;
         self.learning = false;
-        self.laws = [None; LAWS];
+        self.fresh = false;
+        self.kinds = [None; KINDS];
         Ok(())
     }
 
@@ -574,21 +619,17 @@ impl Stepper for Dop853 {
         self.err_prev = 0.0;
     }
 
-    /// The first step on the new law is the step it settled at in its last phase, if it
-    /// had one (no evaluation), else Hairer's estimate for it, as at init: longer or shorter
-    /// than the step in use, which was the old law's (after a slack event the taut tether's
-    /// 1e-3 s, where the slack law's estimate is 4e-2 s and its steps 0.5 s). The estimate
-    /// misses by 3–30 times either way on the snatch cycles (a rejection at each line
-    /// stretch, a ramp-up step in each slack phase); a law's last phase misses by less.
+    /// The first step on the new law is the step its kind of phase settled at last time
+    /// (the kind of that law whose estimate is nearest this one), else Hairer's estimate for
+    /// it, as at init: longer or shorter than the step in use, which was the old law's
+    /// (after a slack event the taut tether's 1e-3 s, where the slack law's estimate is
+    /// 4e-2 s and its steps 0.5 s). The estimate misses by 3–35 times either way on the
+    /// snatch cycles (a rejection at each line stretch, a ramp-up step in each slack
+    /// phase); the kind's last phase misses by less.
     fn new_law<S: OdeSystem>(&mut self, core: &mut Core, sys: &S, law: u64) -> Result<(), IntegrateError<S::Error>> {
-        self.law = law;
-        self.learning = true;
-        if let Some(h) = self.remembered(law) {
-            self.h = h;
-            return Ok(());
-        }
-        let h = core.initial_step(sys, self.rtol, 8, &mut self.y_stage, &mut self.k[1])?;
-        self.h = h;
+        let estimate = core.initial_step(sys, self.rtol, 8, &mut self.y_stage, &mut self.k[1])?;
+        self.start_phase(law, estimate);
+        self.h = self.kind.and_then(|i| self.kinds[i]).map_or(estimate, |k| k.step);
         Ok(())
     }
 
@@ -597,8 +638,8 @@ impl Stepper for Dop853 {
     }
 
     fn set_law(&mut self, law: u64) {
-        self.law = law;
-        self.learning = true;
+        // The first step is init's: Hairer's estimate unless the caller gave one.
+        self.start_phase(law, self.h);
     }
 
     fn prepare_dense<S: OdeSystem>(&mut self, core: &mut Core, sys: &S) -> Result<(), IntegrateError<S::Error>> {
@@ -818,19 +859,25 @@ mod tests {
     /// new law keyed by ω when `remember`, by the visit otherwise (no law met twice, the
     /// behaviour before laws were remembered). Per visit: evaluations, rejections, first step.
     fn visits(remember: bool) -> Vec<(u64, u64, f64)> {
-        let sys = Switched(std::cell::Cell::new(1.0));
+        let key = |visit: usize, omega: f64| if remember { omega as u64 } else { 100 + visit as u64 };
+        switched_visits(&[1.0, 300.0, 1.0, 300.0, 1.0], &[1.0, 1.2, 2.0, 2.2, 3.0], key)
+    }
+
+    /// Laws switched to ω = `laws[v]` until `ends[v]`, the law of visit v keyed `key(v, ω)`
+    /// (visit 0 from init); per visit: evaluations, rejections, first step.
+    fn switched_visits(laws: &[f64], ends: &[f64], key: impl Fn(usize, f64) -> u64) -> Vec<(u64, u64, f64)> {
+        let sys = Switched(std::cell::Cell::new(laws[0]));
         let mut it = dop853(1e-10, 1e-10, 2);
         it.init(&sys, 0.0, &[1.0, 0.0]).unwrap();
-        it.set_law(if remember { 1 } else { 100 });
-        let (laws, ends) = ([1.0, 300.0, 1.0, 300.0, 1.0], [1.0, 1.2, 2.0, 2.2, 3.0]);
+        it.set_law(key(0, laws[0]));
         let mut out = Vec::new();
-        for (visit, (&omega, &end)) in laws.iter().zip(&ends).enumerate() {
+        for (visit, (&omega, &end)) in laws.iter().zip(ends).enumerate() {
             let c0 = it.counters();
             if visit > 0 {
                 sys.0.set(omega);
                 let (t, y) = (it.t(), it.y().to_vec());
                 it.restart(&sys, t, &y).unwrap();
-                it.new_law(&sys, if remember { omega as u64 } else { 100 + visit as u64 }).unwrap();
+                it.new_law(&sys, key(visit, omega)).unwrap();
             }
             let first = it.step(&sys, end).unwrap();
             while it.t() < end {
@@ -846,8 +893,8 @@ mod tests {
     fn a_law_met_again_starts_from_the_step_it_settled_at() {
         // Measured (evaluations, first step) per visit, remembered / not: 60, 2807 either
         // way for the first visits (nothing is known of a law before it is met), then ω = 1
-        // 46 (0.36, the step it settled at) / 62 (0.021, Hairer's estimate, ramping up), ω =
-        // 300 2866 (4.0e-4) / 2897 (1.6e-5), ω = 1 46 (0.33) / 62 (0.015); no rejection.
+        // 47 (0.36, the step it settled at) / 62 (0.021, Hairer's estimate, ramping up), ω =
+        // 300 2867 (4.0e-4) / 2897 (1.6e-5), ω = 1 47 (0.33) / 62 (0.015); no rejection.
         // Bounds: the first visits the same, each later one fewer evaluations, no rejection.
         let (with, without) = (visits(true), visits(false));
         eprintln!("remembered {with:?}\nnot        {without:?}");
@@ -855,6 +902,22 @@ mod tests {
         for v in 2..5 {
             assert!(with[v].0 < without[v].0 && with[v].1 == 0, "visit {v}: {:?} against {:?}", with[v], without[v]);
         }
+    }
+
+    #[test]
+    fn two_kinds_of_phase_of_one_law_are_told_apart_by_the_estimate() {
+        // One key for ω = 300 and ω = 1500 (a taut tether's two kinds of phase on the snatch
+        // cycles), another for ω = 1, alternating. A single memory per key would start each
+        // 1500 phase from the 300 phase's step (rejected) and each 300 phase from 1500's
+        // (short). Measured: the first 1500 phase starts from 300's 4.0e-4, is rejected once
+        // and settles at 2.2e-4 (a new kind); the next 300 and 1500 phases start from 4.0e-4
+        // and 2.2e-4, no rejection. Bounds: the first 1500 phase misses, the later ones not.
+        let laws = [1.0, 300.0, 1.0, 1500.0, 1.0, 300.0, 1.0, 1500.0, 1.0];
+        let ends = [1.0, 1.1, 2.0, 2.1, 3.0, 3.1, 4.0, 4.1, 5.0];
+        let v = switched_visits(&laws, &ends, |_, omega| if omega > 1.0 { 2 } else { 1 });
+        eprintln!("{v:?}");
+        assert!(v[3].1 >= 1, "the first 1500 phase must miss: {v:?}");
+        assert!(v[5].1 == 0 && v[7].1 == 0, "{v:?}");
     }
 
     #[test]

@@ -555,9 +555,9 @@ impl Integrator {
 
     /// After [`Integrator::restart`] where the system's law changed (a mode switched at
     /// an event): the next step is for the new law, not the old law's step in use: the step
-    /// that law settled at when last in force, else the initial-step estimate for it (one
-    /// more evaluation). `law` is the caller's key of the law (equal keys, the same law).
-    /// DOP853 only, see docs/model.md 10.
+    /// that law's kind of phase settled at when last in force, else the initial-step
+    /// estimate for it (one more evaluation either way). `law` is the caller's key of the
+    /// law (equal keys, the same law). DOP853 only, see docs/model.md 10.
     pub fn new_law<S: OdeSystem>(&mut self, sys: &S, law: u64) -> Result<(), IntegrateError<S::Error>> {
         with_stepper!(&mut self.stepping, s => s.new_law(&mut self.core, sys, law))
     }
