@@ -228,7 +228,8 @@ fn roll_angle(v: &Vec3) -> f64 {
 
 /// Angle of attack and (sin φ, cos φ) of the aerodynamic roll angle φ of an air-relative
 /// velocity in body axes, the sine and cosine read off the cross flow (no trigonometric
-/// call; they agree with those of [`incidence`]'s angle to an ulp). No cross flow: φ = 0.
+/// call, one division; they agree with those of [`incidence`]'s angle to an ulp or two). No
+/// cross flow: φ = 0.
 #[inline(always)]
 pub fn cross_flow(v: &Vec3) -> (f64, f64, f64) {
     let cross = (v.y * v.y + v.z * v.z).sqrt();
@@ -236,7 +237,8 @@ pub fn cross_flow(v: &Vec3) -> (f64, f64, f64) {
     if cross == 0.0 {
         (alpha, 0.0, 1.0)
     } else {
-        (alpha, -v.y / cross, -v.z / cross)
+        let inv = 1.0 / cross;
+        (alpha, -v.y * inv, -v.z * inv)
     }
 }
 

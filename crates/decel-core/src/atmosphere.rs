@@ -22,6 +22,8 @@
 //! - Density from the perfect-gas law with R = R*/M0 = 8314.32/28.9644 J/(kg K), speed
 //!   of sound a = √(γ R T) with γ = 1.4.
 
+use crate::math;
+
 /// Earth radius of the standard, used only for the geopotential conversion, m.
 pub const R0_EARTH_STD: f64 = 6_356_766.0;
 /// Sea-level standard density [RHOOO], kg/m³; the reference of the density ratio σ.
@@ -68,23 +70,37 @@ impl AirState {
 }
 
 /// One layer of the standard: base geopotential altitude (m'), lapse rate (K/m'),
-/// base temperature (K) and base pressure (Pa), with the constants its formulas divide by
-/// (computed once, the same operations as at run time, so the values are bit for bit).
+/// base temperature (K) and base pressure (Pa), with the factors its formulas use, computed
+/// once at compile time so that an evaluation has no division but the geopotential's and
+/// the density's.
 #[derive(Clone, Copy, Debug)]
 struct Layer {
     h_base: f64,
     lapse: f64,
     t_base: f64,
     p_base: f64,
-    /// R·Tb, J/kg.
-    rt_base: f64,
     /// The power law's exponent −g0/(R·L) (0 in an isothermal layer).
     power: f64,
+    /// L/Tb, 1/m': T/Tb = 1 + (L/Tb)·(H − Hb), no division on the way to the pressure.
+    lapse_rel: f64,
+    /// −g0/(R·Tb), 1/m': the isothermal exponent's factor.
+    iso_rate: f64,
+    /// g0/R + L, K/m': −(dρ/dH)/ρ = (g0/R + L)/T.
+    hydrostatic: f64,
 }
 
 const fn layer(h_base: f64, lapse: f64, t_base: f64, p_base: f64) -> Layer {
     let power = if lapse == 0.0 { 0.0 } else { -G0 / (R_AIR * lapse) };
-    Layer { h_base, lapse, t_base, p_base, rt_base: R_AIR * t_base, power }
+    Layer {
+        h_base,
+        lapse,
+        t_base,
+        p_base,
+        power,
+        lapse_rel: lapse / t_base,
+        iso_rate: -G0 / (R_AIR * t_base),
+        hydrostatic: G0 / R_AIR + lapse,
+    }
 }
 
 /// The eight layers below 90 km. Base temperatures are the standard's defined values;
@@ -110,17 +126,18 @@ pub fn geopotential_altitude(geometric_altitude_m: f64) -> f64 {
 
 /// Temperature and pressure from layer `layer`'s formulas at geopotential altitude `h`
 /// (not limited to the layer, so the tests can check continuity at its top).
-#[inline]
+#[inline(always)]
 fn layer_t_p(layer: &Layer, h: f64) -> (f64, f64) {
     let dh = h - layer.h_base;
     if layer.lapse == 0.0 {
-        let p = layer.p_base * (-G0 * dh / layer.rt_base).exp();
+        let p = layer.p_base * math::exp(layer.iso_rate * dh);
         (layer.t_base, p)
     } else {
         let t = layer.t_base + layer.lapse * dh;
         // (T/Tb)^k as exp(k ln(T/Tb)): |k ln(T/Tb)| < 2 over the model's range, so this is
-        // within a few ulps of powf at half its cost.
-        let p = layer.p_base * (layer.power * (t / layer.t_base).ln()).exp();
+        // within a few ulps of powf at half its cost. T/Tb as 1 + (L/Tb)·dh: as accurate
+        // as the quotient (T itself is rounded), without a division in the chain.
+        let p = layer.p_base * math::exp(layer.power * math::ln(layer.lapse_rel * dh + 1.0));
         (t, p)
     }
 }
@@ -129,7 +146,7 @@ fn layer_t_p(layer: &Layer, h: f64) -> (f64, f64) {
 ///
 /// Returns `None` outside [`MIN_ALTITUDE`, `MAX_ALTITUDE`] (−5 km to 90 km) or for a
 /// NaN altitude: the caller decides what leaving the atmosphere means.
-#[inline]
+#[inline(always)]
 pub fn us1962(geometric_altitude_m: f64) -> Option<AirState> {
     // Written so that NaN also fails the test.
     if !(MIN_ALTITUDE..=MAX_ALTITUDE).contains(&geometric_altitude_m) {
@@ -157,13 +174,12 @@ fn layer_at(h: f64) -> &'static Layer {
 }
 
 /// dρ/dZ, kg/m⁴, at a geometric altitude inside the model's range, from the hydrostatic
-/// equation of the layer: dρ/dH = −ρ (g0/(R T) + L/T), and dH/dZ = (r0/(r0 + Z))².
+/// equation of the layer: dρ/dH = −ρ (g0/R + L)/T, and dH/dZ = (r0/(r0 + Z))².
 #[inline]
 pub fn density_gradient(geometric_altitude_m: f64, air: &AirState) -> f64 {
-    let lapse = layer_at(geopotential_altitude(geometric_altitude_m)).lapse;
-    let t = air.temperature;
-    let dh_dz = (R0_EARTH_STD / (R0_EARTH_STD + geometric_altitude_m)).powi(2);
-    -air.density * (G0 / (R_AIR * t) + lapse / t) * dh_dz
+    let layer = layer_at(geopotential_altitude(geometric_altitude_m));
+    let k = R0_EARTH_STD / (R0_EARTH_STD + geometric_altitude_m);
+    -air.density * (layer.hydrostatic / air.temperature) * (k * k)
 }
 
 /// Gravity at a geometric altitude, m/s²: g0·(Re/(Re + h))² with the report's Earth

@@ -9,6 +9,7 @@ use crate::aero::{decelerator_loads, forebody_loads_with, DeceleratorLoads, Fore
 use crate::atmosphere::{density_gradient, gravity, us1962, AirState, MAX_ALTITUDE, MIN_ALTITUDE, RHO_SEA_LEVEL};
 use crate::error::RunError;
 use crate::frames::{quat_derivative, Mat3, Vec3};
+use crate::math;
 use crate::mode::{Lifecycle, TetherMode};
 use crate::model::{CanopyGeometry, DeceleratorModel, MassProperties, Model};
 use crate::state::{self, Body, MAX_DECELERATORS};
@@ -151,7 +152,7 @@ pub fn tether_eval(
         + geometry.confluence_rate * axis;
     let sep = p1 - p2;
     let length = sep.norm();
-    let direction = if length > 0.0 { sep / length } else { axis };
+    let direction = if length > 0.0 { sep * (1.0 / length) } else { axis };
     let length_rate = direction.dot(&(v1 - v2));
     let elongation = length - d.spring.tether_length;
     let cos_sigma = geometry.cos_sigma;
@@ -462,12 +463,13 @@ fn added_mass(model: &Model, d: &DeceleratorModel, g: &CanopyGeometry, air: &Air
     let Some(laws) = &d.added_mass else {
         return AddedMass::default();
     };
-    // dσ/dt = (dρ/dz)·ż/ρ0, from the atmosphere's hydrostatic gradient (none when frozen).
+    // dσ/dt = (dρ/dz)·ż/ρ0, from the atmosphere's hydrostatic gradient (none when frozen;
+    // at the atmosphere's own altitude otherwise, so its geopotential H is computed once).
     let sigma = air.density / RHO_SEA_LEVEL;
     let frozen = model.run.frozen_altitude.is_some();
-    let sigma_rate = if frozen { 0.0 } else { density_gradient(z, air) * vz / RHO_SEA_LEVEL };
+    let sigma_rate = if frozen { 0.0 } else { density_gradient(model.air_altitude(z), air) * vz / RHO_SEA_LEVEL };
     let (dp2, dp2_rate) = laws.diameter_squared(d, g);
-    let ln_dp2 = dp2.ln();
+    let ln_dp2 = math::ln(dp2);
     let (ml, ml_rate) = laws.longitudinal.at_log(dp2, ln_dp2, dp2_rate);
     let (ms, ms_rate) = laws.lateral.at_log(dp2, ln_dp2, dp2_rate);
     // Apparent inertia: the lateral added mass as a solid sphere of diameter Dp (Choice 7.3-b).

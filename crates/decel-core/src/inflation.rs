@@ -64,6 +64,8 @@ pub struct StageRun {
     pub peak: f64,
     /// [XPBDI], m/s: the speed the fill time came from.
     pub speed: f64,
+    /// The quadratic's coefficient (SPRU − SPRL)/TFI², m²/s², fixed with the stage.
+    pub growth: f64,
 }
 
 impl StageRun {
@@ -71,7 +73,7 @@ impl StageRun {
     #[inline]
     fn curve(&self, t: f64) -> (f64, f64) {
         let tau = t - self.start;
-        let k = (self.to - self.from) / (self.fill_time * self.fill_time);
+        let k = self.growth;
         (self.from + k * tau * tau, 2.0 * k * tau)
     }
 
@@ -293,7 +295,8 @@ impl Reefing {
         } else {
             fill_time
         };
-        (StageRun { start: stage.start, from, to: stage.area, fill_time, peak, speed }, warning)
+        let growth = (stage.area - from) / (fill_time * fill_time);
+        (StageRun { start: stage.start, from, to: stage.area, fill_time, peak, speed, growth }, warning)
     }
 }
 

@@ -11,6 +11,7 @@ use crate::case::{self, Case, DampingCoefficient, IntegratorKind, Units};
 use crate::error::Issues;
 use crate::frames::{dcm_decelerator, dcm_from_euler, Mat3, Vec3};
 use crate::inflation::{AreaState, Inflation, Reefing, Stage};
+use crate::math;
 use crate::simulate::triggers::{self, Trigger};
 use crate::table::{Grid, Table2, Table3};
 use crate::tether::{SeriesSpring, StrainTable};
@@ -271,14 +272,14 @@ impl PowerLaw {
     /// Mass and rate from Dp² and its rate: m = B (Dp²)^(A/2), ṁ = (A/2) m d(Dp²)/dt / Dp².
     #[inline]
     pub fn at(&self, dp2: f64, dp2_rate: f64) -> (f64, f64) {
-        self.at_log(dp2, dp2.ln(), dp2_rate)
+        self.at_log(dp2, math::ln(dp2), dp2_rate)
     }
 
     /// [`PowerLaw::at`] given ln Dp² too, as B exp((A/2) ln Dp²): the derivative's two laws
     /// share one logarithm (within a few ulps of powf: |(A/2) ln Dp²| stays below some 30).
     #[inline]
     pub fn at_log(&self, dp2: f64, ln_dp2: f64, dp2_rate: f64) -> (f64, f64) {
-        let m = self.coefficient * (0.5 * self.exponent * ln_dp2).exp();
+        let m = self.coefficient * math::exp(0.5 * self.exponent * ln_dp2);
         (m, 0.5 * self.exponent * m * dp2_rate / dp2)
     }
 }

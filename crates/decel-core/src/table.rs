@@ -133,6 +133,9 @@ pub struct Grid {
     /// the interval (the binary search's answer, bit for bit, at a fraction of its cost).
     start: Vec<u32>,
     inv_width: f64,
+    /// 1/(p[i+1] − p[i]) per interval: [`Grid::locate`]'s fraction is a product, not a
+    /// division (model.md 10, "Table reads").
+    inv_step: Vec<f64>,
 }
 
 /// At most this many buckets per grid (a few kB); a grid with a finer interval scans on.
@@ -153,7 +156,8 @@ impl Grid {
             }
         }
         let (start, inv_width) = Grid::buckets(&points);
-        Ok(Grid { points, start, inv_width })
+        let inv_step = points.windows(2).map(|w| 1.0 / (w[1] - w[0])).collect();
+        Ok(Grid { points, start, inv_width, inv_step })
     }
 
     /// The search's starting intervals: for each bucket the interval holding a point a
@@ -220,7 +224,7 @@ impl Grid {
         while p[i + 1] <= x {
             i += 1;
         }
-        Loc { i, frac: (x - p[i]) / (p[i + 1] - p[i]), clamped: false }
+        Loc { i, frac: (x - p[i]) * self.inv_step[i], clamped: false }
     }
 }
 
@@ -730,7 +734,8 @@ mod tests {
                 let i = p.partition_point(|&v| v <= x) - 1;
                 let l = g.locate(x);
                 assert_eq!(l.i, i, "grid {p:?} at {x}");
-                assert_eq!(l.frac.to_bits(), ((x - p[i]) / (p[i + 1] - p[i])).to_bits());
+                assert_eq!(l.frac.to_bits(), ((x - p[i]) * (1.0 / (p[i + 1] - p[i]))).to_bits());
+                assert!((0.0..=1.0).contains(&l.frac), "grid {p:?} at {x}: fraction {}", l.frac);
             }
         }
     }
@@ -738,7 +743,7 @@ mod tests {
     #[test]
     fn locate_inside_on_nodes_and_outside() {
         let g = grid(&[0.0, 1.0, 3.0, 7.0]);
-        // Exact values: each fraction is one division of exactly representable numbers.
+        // Exact values: the steps are powers of two, so each fraction is exact.
         let l = g.locate(2.0);
         assert_eq!((l.i, l.frac, l.clamped), (1, 0.5, false));
         let l = g.locate(3.0); // interior node: start of the next interval
