@@ -300,7 +300,9 @@ fn triggers_fire_at_their_located_times(kind: IntegratorKind) {
     let r = simulate_with(&m, &Options { record_states: true, ..Default::default() });
     ok(&r);
     let tb = event_time(&r, "deploy", "b");
-    let i = col(&r, "t").iter().position(|&t| t == tb).unwrap();
+    // The deployment's row, or the row of an event within 1e-12 s after it, which replaces
+    // it (rows.rs; Radau puts b's tether taut 5e-13 s after its deployment; z moves 3e-11 m).
+    let i = col(&r, "t").iter().position(|&t| t >= tb && t - tb <= 1e-12).unwrap();
     let z = col(&r, "z")[i];
     // Located on the dense output to near machine precision; the dense output itself is
     // good to the integrator's tolerance (1e-10 relative of 10 km: 1e-6 m).
