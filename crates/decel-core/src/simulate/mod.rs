@@ -112,9 +112,7 @@ struct System<'a> {
 
 impl OdeSystem for System<'_> {
     type Error = RunError;
-    /// One copy out of line: `#[inline]` gave each code unit calling it its own, which
-    /// compiled differently (~20 instructions an evaluation apart).
-    #[inline(never)]
+    #[inline]
     fn rhs(&self, t: f64, y: &[f64], dydt: &mut [f64]) -> Result<(), RunError> {
         dynamics::derivative_probed(self.model, &self.disc, t, y, dydt, &mut self.probe.borrow_mut())?;
         if self.model.run.planar {
