@@ -45,21 +45,22 @@ fn difference(r: &RunResult, reference: &RunResult) -> f64 {
 ///
 /// | case | adaptive | auto | implicit | dop853 |
 /// | --- | --- | --- | --- | --- |
-/// | torque-free 20 s | 5.7e-8 / 5.7e-10 | same | 4.2e-7 / 1.4e-8 | 7.4e-8 / 7.6e-10 |
-/// | snatch cycles | 9.5e-5 / 8.2e-7 | same | 3.4e-5 / 4.3e-6 | 1.6e-5 / 4.3e-7 |
-/// | snatch cycles, gravity | 8.9e-5 / 7.1e-7 | same | 3.5e-5 / 3.8e-6 | 1.5e-5 / 2.8e-7 |
-/// | two-mass snatch | 3.6e-8 / 5.2e-10 | same | 2.7e-7 / 1.3e-8 | 5.0e-8 / 8.6e-10 |
-/// | terminal descent | 8.6e-9 / 1.0e-10 | same | 2.9e-8 / 1.1e-9 | 5.2e-8 / 1.5e-9 |
+/// | torque-free 20 s | 5.7e-8 / 5.7e-10 | same | 2.9e-7 / 1.4e-8 | 7.4e-8 / 7.6e-10 |
+/// | snatch cycles | 9.5e-5 / 9.8e-7 | same | 2.3e-5 / 2.3e-6 | 1.5e-5 / 3.2e-7 |
+/// | snatch cycles, gravity | 8.9e-5 / 4.1e-7 | same | 2.4e-5 / 2.9e-6 | 1.6e-5 / 3.7e-7 |
+/// | two-mass snatch | 3.6e-8 / 5.3e-10 | same | 2.7e-7 / 8.0e-9 | 5.0e-8 / 8.7e-10 |
+/// | terminal descent | 1.6e-8 / 6.9e-11 | 6.8e-9 / 6.9e-11 | 2.9e-8 / 1.1e-9 | 8.3e-8 / 2.8e-9 |
 ///
-/// `auto` stays on Dormand–Prince here (the steps are held by accuracy), so it is the
-/// adaptive solution. Radau IIA
+/// (Measured on main b763635 with the law memory, docs/model.md 10.) `auto` stays on
+/// Dormand–Prince here (the steps are held by accuracy), so it is the adaptive solution,
+/// but for 3 and 2 implicit steps on the terminal descent. Radau IIA
 /// works to RADAU5's transformed tolerance rtol' = 0.1·rtol^(2/3) (its estimate is of
 /// order 3): its error stays within 10·max(rtol', adaptive's error). DOP853 is the more
 /// accurate on the snatch cycles and within 1.7 times adaptive's error at 1e-10 on the
-/// others, except the terminal descent (15 times; its error estimate misjudges the
-/// oscillating load there, docs/model.md 10). Before a law met again started from the step
-/// it settled at (docs/model.md 10) the snatch cycles gave 5.5e-6 / 4.4e-7 and 5.4e-6 /
-/// 3.8e-7 (measured on 742dd3d), the others as now. Keeping the taut step after a slack event
+/// others, except the terminal descent (41 times, 15 before b763635's rounding-level change
+/// of exp/ln; its error estimate misjudges the oscillating load there, docs/model.md 10).
+/// Before a law met again started from the step it settled at (docs/model.md 10) the snatch
+/// cycles gave 5.5e-6 / 4.4e-7 and 5.4e-6 / 3.8e-7 (measured on 742dd3d). Keeping the taut step after a slack event
 /// (before the first step on a new law was that law's estimate) the snatch cycles gave
 /// 2.4e-5 / 3.1e-7 and 8.7e-7 / 3.4e-7. With Hairer's controller (before the previous
 /// session's step-size changes, docs/model.md 10) its figures were 8.0e-8 / 7.1e-10,
@@ -95,8 +96,9 @@ fn implicit_and_auto_reproduce_the_adaptive_solution_of_every_verification_case(
 /// DOP853 against Dormand–Prince at rtol 1e-10, derivative evaluations (deterministic):
 /// measured torque-free 254 / 770 (3.03 times fewer), snatch cycles 1811 / 4802 (2.65; 10
 /// rejected steps), with gravity 1820 / 4802 (2.64; 12), two-mass snatch 150 / 310 (2.07),
-/// terminal descent 1274 / 1724 (1.35; 15). Before a law met again started from the step
-/// it settled at (docs/model.md 10): 254, 1925 (13 rejected), 1925, 165, 1274. Keeping the
+/// terminal descent 1214 / 1736 (1.43; 12; 1274 / 1724 before b763635's rounding-level
+/// change). Before a law met again started from the step it settled at (docs/model.md 10):
+/// 254, 1925 (13 rejected), 1925, 165, 1274. Keeping the
 /// taut step after a slack event
 /// (before the first step on a new law was that law's estimate, docs/model.md 10): 254,
 /// 2057, 2087, 177, 1274. With Hairer's controller (before the changes of docs/model.md 10:
@@ -105,8 +107,8 @@ fn implicit_and_auto_reproduce_the_adaptive_solution_of_every_verification_case(
 /// few per cent with the rounding of a single step (the terminal descent 1190–1286 between
 /// two codings of the same controller): over rtol 0.7–1.4e-10 the sums are torque-free
 /// 2.97, snatch cycles 2.64 (each of the eight 2.56 or more; 2.46 before the law memory,
-/// 2.29 keeping the taut step, 2.02 before that), with gravity 2.63 (2.54), two-mass snatch
-/// 1.97 (each 1.82 or more; 1.80 before), terminal descent 1.40.
+/// 2.29 keeping the taut step, 2.02 before that), with gravity 2.63 (2.53), two-mass snatch
+/// 1.97 (each 1.82 or more; 1.80 before), terminal descent 1.39 (1.34).
 /// The issue asks for 3 times; what limits each case (docs/model.md 10): an oscillation at
 /// rtol 1e-10 gives at most 4.3 times (3.5 with the dense output read in every step, as the
 /// two-mass snatch's rows do; `dop853.rs`
@@ -186,13 +188,14 @@ fn stability_radius(dop853: bool, dir: (f64, f64)) -> f64 {
 /// Its fastest mode is the damped tether, λ = −11.83 ± 20.19i (`stability::analyse`, the
 /// same at 3000 and 2600 m). Along that ray the stability regions reach |hλ| = 6.76
 /// (DOP853) and 3.40 (Dormand–Prince), from the methods' own steps. Over 4–10 s, after the
-/// tether's ringing has decayed (e^(−11.8·4)), measured: DOP853 30 steps, mean h|λ| 4.68
-/// (0.69 of its radius: its controller swings about the boundary, rejecting), Dormand–
+/// tether's ringing has decayed (e^(−11.8·4)), measured: DOP853 27 steps, mean h|λ| 5.20
+/// (0.77 of its radius: its controller swings about the boundary, rejecting), Dormand–
 /// Prince 41 steps, 3.42 (1.01, held there by its PI controller): both are held by
 /// stability, and DOP853's region is twice as large for twice the evaluations a step, so
-/// there it costs 492 evaluations against 282 (249 even at its radius). Over 0–4 s, where
-/// accuracy holds the steps, it costs 782 against 1442 (1.84 times fewer). So no
-/// controller can bring the case's ratio above (1442 + 282)/(782 + 249) = 1.67. Bounds:
+/// there it costs 420 evaluations against 294 (249 even at its radius). Over 0–4 s, where
+/// accuracy holds the steps, it costs 794 against 1442 (1.82 times fewer). So no
+/// controller can bring the case's ratio above (1442 + 294)/(794 + 249) = 1.66 (on main
+/// b763635; 30 steps, 4.68, 492 / 282, 782 and 1.67 before its rounding change). Bounds:
 /// each method's mean step between 0.6 and 1.05 of its radius; DOP853's radius at most
 /// 2.05 times Dormand–Prince's, and its evaluations over 4–10 s not below 0.9 times
 /// Dormand–Prince's.
