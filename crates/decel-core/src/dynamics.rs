@@ -657,7 +657,9 @@ pub fn tether_only(model: &Model, disc: &Discrete, t: f64, y: &[f64], k: usize) 
         }
         Lifecycle::Attached | Lifecycle::Free => {}
     }
-    let air = us1962(model.air_altitude(dec.position.z));
+    // The air only for the added mass (without its laws, the atmosphere's exp and ln were
+    // a sixth of an event location's tether evaluations).
+    let air = d.added_mass.as_ref().and_then(|_| us1962(model.air_altitude(dec.position.z)));
     let mut te = attached_tether(model, disc, t, &fore, &dec, air, k);
     if disc.decelerators[k].lifecycle == Lifecycle::Free {
         te.tension = 0.0;
@@ -666,8 +668,8 @@ pub fn tether_only(model: &Model, disc: &Discrete, t: f64, y: &[f64], k: usize) 
 }
 
 /// [`tether_only`] of a decelerator that is a body, from its bodies and the air at its
-/// altitude (None outside the atmosphere: the derivative fails there anyway; here the
-/// real mass stands in for the added mass).
+/// altitude (None outside the atmosphere, where the derivative fails anyway, or when it
+/// has no added mass: the real mass then stands alone).
 #[inline(always)]
 fn attached_tether(
     model: &Model,
@@ -718,13 +720,14 @@ pub fn mechanical_energy_with(
         }
         let dec = Body::read(y, state::decelerator(k));
         e += 0.5 * d.mass() * dec.velocity.norm_squared() + potential(d.mass(), dec.position.z);
-        if disc.is_body(k) {
-            let g = d.geometry(disc.area(d, k, t));
-            let jw = Vec3::new(g.ixx, g.iyy, g.iyy).component_mul(&dec.rates);
-            e += 0.5 * dec.rates.dot(&jw);
+        if !disc.is_body(k) {
+            continue;
         }
+        // One geometry for the rotation and (attached) the spring.
+        let g = d.geometry(disc.area(d, k, t));
+        let jw = Vec3::new(g.ixx, g.iyy, g.iyy).component_mul(&dec.rates);
+        e += 0.5 * dec.rates.dot(&jw);
         if disc.decelerators[k].lifecycle == Lifecycle::Attached {
-            let g = d.geometry(disc.area(d, k, t));
             let elongation = tethers.map_or_else(|| tether_only(model, disc, t, y, k).elongation, |e| e[k].elongation);
             e += d.spring.energy(elongation, g.cos_sigma);
         }
