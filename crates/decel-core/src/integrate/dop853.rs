@@ -16,7 +16,7 @@
 #![allow(clippy::excessive_precision)]
 
 use super::{
-    eval, first_non_finite, h_min, hermite_terms, hermite_value, plan, Core, IntegrateError, OdeSystem, StepReport,
+    eval, eval_end, first_non_finite, h_min, hermite_terms, hermite_value, plan, Core, IntegrateError, OdeSystem, StepReport,
     Stepper,
 };
 
@@ -452,7 +452,7 @@ impl Dop853 {
         }
         let deno = if e5 + 0.01 * e3 > 0.0 { e5 + 0.01 * e3 } else { 1.0 };
         let err = h * e5 / (n as f64 * deno).sqrt();
-        eval(sys, c, t_new, &core.y_new, &mut core.f_new)?;
+        eval_end(sys, c, t_new, &core.y_new, &mut core.f_new)?;
         Ok(err)
     }
 

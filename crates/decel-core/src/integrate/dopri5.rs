@@ -5,7 +5,7 @@
 use std::array::from_fn;
 
 use super::{
-    eval, first_non_finite, h_min, hermite_terms, hermite_value, plan, Core, Hermite, IntegrateError, OdeSystem,
+    eval, eval_end, first_non_finite, h_min, hermite_terms, hermite_value, plan, Core, Hermite, IntegrateError, OdeSystem,
     StepReport, Stepper,
 };
 
@@ -217,7 +217,7 @@ impl Stepper for Dopri5 {
             // c6 = c7 = 1: use t_new itself so a step clipped to t_limit sees exactly t_limit.
             eval(sys, c, t_new, y_stage, k6)?;
             combine(&mut core.y_new, y, h, [B1, B3, B4, B5, B6], [k1, k3, k4, k5, k6]);
-            eval(sys, c, t_new, &core.y_new, &mut core.f_new)?;
+            eval_end(sys, c, t_new, &core.y_new, &mut core.f_new)?;
             let k7 = &core.f_new;
             let err = error_norm(err_scaled, &core.atol, rtol, y, &core.y_new, h, [k1, k3, k4, k5, k6, k7]);
 

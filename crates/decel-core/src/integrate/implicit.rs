@@ -23,7 +23,7 @@
 
 mod linear;
 
-use super::{eval, first_non_finite, h_min, plan, Core, IntegrateError, OdeSystem, StepReport, Stepper};
+use super::{eval, eval_end, first_non_finite, h_min, plan, Core, IntegrateError, OdeSystem, StepReport, Stepper};
 use linear::NewtonSystems;
 
 /// Radau IIA nodes and the constants of the transformed system (Hairer's RADAU5).
@@ -414,7 +414,7 @@ impl Implicit {
         for i in 0..n {
             core.y_new[i] = core.y[i] + self.z[2][i];
         }
-        eval(sys, &mut core.counters, t_new, &core.y_new, &mut core.f_new)?;
+        eval_end(sys, &mut core.counters, t_new, &core.y_new, &mut core.f_new)?;
         if first_non_finite(&core.y_new).or_else(|| first_non_finite(&core.f_new)).is_some() {
             return Ok(false);
         }

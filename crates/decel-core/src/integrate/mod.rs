@@ -63,6 +63,14 @@ pub trait OdeSystem {
     type Error;
     /// Write `f(t, y)` into `dydt` (same length as `y`).
     fn rhs(&self, t: f64, y: &[f64], dydt: &mut [f64]) -> Result<(), Self::Error>;
+
+    /// [`OdeSystem::rhs`] at a step's new point (accepted or not; its derivative is the next
+    /// step's first) or at a start or restart: the point the caller reads after the step.
+    /// A system that keeps a by-product of its evaluation for the caller (the run's probe)
+    /// keeps it from these calls only, not from the inner stages.
+    fn rhs_at_end(&self, t: f64, y: &[f64], dydt: &mut [f64]) -> Result<(), Self::Error> {
+        self.rhs(t, y, dydt)
+    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -198,7 +206,7 @@ impl Core {
     /// interval. Nothing changes on error.
     fn set_point<S: OdeSystem>(&mut self, sys: &S, t: f64, y: &[f64]) -> Result<(), IntegrateError<S::Error>> {
         check_finite(t, y)?;
-        eval(sys, &mut self.counters, t, y, &mut self.f_new)?;
+        eval_end(sys, &mut self.counters, t, y, &mut self.f_new)?;
         check_finite(t, &self.f_new)?;
         swap(&mut self.f, &mut self.f_new);
         self.y.copy_from_slice(y);
@@ -652,6 +660,18 @@ fn eval<S: OdeSystem>(
     sys.rhs(t, y, out).map_err(|error| IntegrateError::Rhs { t, error })
 }
 
+/// [`eval`] at a step's new point or a start ([`OdeSystem::rhs_at_end`]).
+fn eval_end<S: OdeSystem>(
+    sys: &S,
+    counters: &mut Counters,
+    t: f64,
+    y: &[f64],
+    out: &mut [f64],
+) -> Result<(), IntegrateError<S::Error>> {
+    counters.rhs_evaluations += 1;
+    sys.rhs_at_end(t, y, out).map_err(|error| IntegrateError::Rhs { t, error })
+}
+
 fn first_non_finite(v: &[f64]) -> Option<usize> {
     v.iter().position(|x| !x.is_finite())
 }
@@ -1001,6 +1021,52 @@ mod tests {
                 let err = max_diff(it.y(), &exact);
                 assert!(err < 1e-8, "{method:?}, kick {kick}: error {err}");
             }
+        }
+    }
+
+    #[test]
+    fn every_method_ends_each_step_and_start_on_rhs_at_end_at_its_new_point() {
+        /// The oscillator, noting where its last `rhs_at_end` was.
+        struct Ends {
+            last_end: Cell<Option<(f64, [f64; 2])>>,
+            inner: Cell<u64>,
+        }
+        impl OdeSystem for Ends {
+            type Error = Infallible;
+            fn rhs(&self, t: f64, y: &[f64], d: &mut [f64]) -> Result<(), Infallible> {
+                self.inner.set(self.inner.get() + 1);
+                Oscillator.rhs(t, y, d)
+            }
+            fn rhs_at_end(&self, t: f64, y: &[f64], d: &mut [f64]) -> Result<(), Infallible> {
+                self.last_end.set(Some((t, [y[0], y[1]])));
+                Oscillator.rhs(t, y, d)
+            }
+        }
+        let (rtol, h_max, h_init) = (1e-8, f64::INFINITY, 0.0);
+        for method in [
+            Method::DormandPrince54 { rtol, h_max, h_init },
+            Method::Dop853 { rtol, h_max, h_init },
+            Method::Implicit { rtol, h_max, h_init },
+            Method::Auto { rtol, h_max, h_init },
+            Method::Rk4 { h: 0.01 },
+        ] {
+            let sys = Ends { last_end: Cell::new(None), inner: Cell::new(0) };
+            let mut it = Integrator::new(method, vec![1e-8; 2]);
+            // What the caller reads at its point (the run's probe) is what the last
+            // `rhs_at_end` left: it must have been there (plain calls after it may follow,
+            // such as the initial-step heuristic's).
+            let at_point = |it: &Integrator| sys.last_end.get() == Some((it.t(), [it.y()[0], it.y()[1]]));
+            it.init(&sys, 0.0, &[1.0, 0.0]).unwrap();
+            assert!(at_point(&it), "{method:?}: init");
+            for _ in 0..20 {
+                it.step(&sys, 1000.0).unwrap();
+                assert!(at_point(&it), "{method:?}: step to {}", it.t());
+            }
+            let (t, y) = (it.t(), [it.y()[0] + 1e-3, it.y()[1]]);
+            it.restart(&sys, t, &y).unwrap();
+            assert!(at_point(&it), "{method:?}: restart");
+            // The inner stages and the Jacobians are plain evaluations.
+            assert!(sys.inner.get() >= 20, "{method:?}: {} inner evaluations", sys.inner.get());
         }
     }
 

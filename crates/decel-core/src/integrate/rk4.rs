@@ -1,6 +1,6 @@
 //! Classical fixed-step RK4 (the report's method) with cubic Hermite dense output.
 
-use super::{check_finite, eval, plan, Core, Hermite, IntegrateError, OdeSystem, StepReport, Stepper};
+use super::{check_finite, eval, eval_end, plan, Core, Hermite, IntegrateError, OdeSystem, StepReport, Stepper};
 
 /// RK4 with its stages; the step is fixed (capped by the caller's `h_max`).
 pub(super) struct Rk4 {
@@ -71,7 +71,7 @@ impl Stepper for Rk4 {
         rk4_sum(&mut core.y_new, y, h / 6.0, [k1, k2, k3, k4]);
         check_finite(t_new, &core.y_new)?;
         // The derivative at the new point: next step's k1 and the Hermite end slope.
-        eval(sys, c, t_new, &core.y_new, &mut core.f_new)?;
+        eval_end(sys, c, t_new, &core.y_new, &mut core.f_new)?;
         check_finite(t_new, &core.f_new)?;
         core.accept(t_new);
         self.dense_ready = false;

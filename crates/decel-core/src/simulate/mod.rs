@@ -103,21 +103,38 @@ pub struct RunResult {
     pub departed_momentum: [Vec3; 2],
 }
 
-/// The ODE system the integrator sees; its last evaluation leaves its probe.
+/// The ODE system the integrator sees; its last evaluation at a step's end (or a start)
+/// leaves its probe. The inner stages take none: a probe kept the derivative from
+/// dropping what only the probe reads (the forebody's α and the clamp flags, every field
+/// of the tether's evaluation), 5 % of an evaluation on the sample, 12 % on a snatch.
 struct System<'a> {
     model: &'a Model,
     disc: Discrete,
     probe: RefCell<Probe>,
 }
 
+impl System<'_> {
+    #[inline(always)]
+    fn lock_planar(&self, y: &[f64], dydt: &mut [f64]) {
+        if self.model.run.planar {
+            crate::stability::lock_planar(y, dydt, 1 + self.model.decelerators.len());
+        }
+    }
+}
+
 impl OdeSystem for System<'_> {
     type Error = RunError;
     #[inline]
     fn rhs(&self, t: f64, y: &[f64], dydt: &mut [f64]) -> Result<(), RunError> {
+        dynamics::derivative(self.model, &self.disc, t, y, dydt)?;
+        self.lock_planar(y, dydt);
+        Ok(())
+    }
+
+    #[inline(never)]
+    fn rhs_at_end(&self, t: f64, y: &[f64], dydt: &mut [f64]) -> Result<(), RunError> {
         dynamics::derivative_probed(self.model, &self.disc, t, y, dydt, &mut self.probe.borrow_mut())?;
-        if self.model.run.planar {
-            crate::stability::lock_planar(y, dydt, 1 + self.model.decelerators.len());
-        }
+        self.lock_planar(y, dydt);
         Ok(())
     }
 }
