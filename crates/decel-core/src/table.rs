@@ -200,7 +200,7 @@ impl Grid {
     }
 
     /// Interval and fraction of `x`, clamped to the grid (binary search, no allocation).
-    #[inline]
+    #[inline(always)]
     pub fn locate(&self, x: f64) -> Loc {
         let p = &self.points;
         let n = p.len();
