@@ -328,7 +328,10 @@ impl<'a> Run<'a> {
         let mut rows = Rows::new(n, summary_only);
         if !summary_only {
             // Room for the rows at the output interval (up to a bound: a run may end early).
-            rows.reserve(((r.t_end - r.t_start) / r.output_interval).clamp(0.0, 65_536.0) as usize + 16);
+            // Events add rows too (a snatch cycle two): a sixteenth more, so that the
+            // snatch cycles' 1,237 rows do not move their 1,216 reserved.
+            let n = ((r.t_end - r.t_start) / r.output_interval).clamp(0.0, 65_536.0) as usize;
+            rows.reserve(n + n / 16 + 16);
         }
         let n_g = model.decelerators.len() + 1 + slots.watch.len() + slots.pairs.len();
         Run {

@@ -44,6 +44,8 @@ impl Rows {
         self.t.reserve_exact(rows);
         self.states.reserve_exact(rows * self.dim);
         self.signed.reserve_exact(rows);
+        // A mode change is 2 kB: room for a few, so that the first do not move the rest.
+        self.modes.reserve_exact(16);
     }
 
     pub fn len(&self) -> usize {
