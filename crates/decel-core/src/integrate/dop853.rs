@@ -16,8 +16,8 @@
 #![allow(clippy::excessive_precision)]
 
 use super::{
-    eval, eval_end, first_non_finite, h_min, hermite_terms, hermite_value, plan, Core, IntegrateError, OdeSystem, StepReport,
-    Stepper,
+    eval, eval_end, first_non_finite, h_min, hermite_terms, hermite_value, plan, Core, IntegrateError, OdeSystem,
+    StepReport, Stepper,
 };
 
 // The nodes c_i (c12 = c13 = 1) and, below, the tableau a_ij, weights b_i, error weights

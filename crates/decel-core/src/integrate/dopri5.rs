@@ -5,8 +5,8 @@
 use std::array::from_fn;
 
 use super::{
-    eval, eval_end, first_non_finite, h_min, hermite_terms, hermite_value, plan, Core, Hermite, IntegrateError, OdeSystem,
-    StepReport, Stepper,
+    eval, eval_end, first_non_finite, h_min, hermite_terms, hermite_value, plan, Core, Hermite, IntegrateError,
+    OdeSystem, StepReport, Stepper,
 };
 
 // Dormand–Prince 5(4) tableau (Hairer, Nørsett & Wanner, Solving ODEs I, Table II.5.2).
