@@ -12,7 +12,9 @@
 //!   took twice as long (peer descent: switch at 2.14 s, 816 evaluations; eight: 1.50 s,
 //!   707; five switched while Radau's steps were no longer than Dormand–Prince's and
 //!   took a third Jacobian). The verification cases stay explicit but for the terminal
-//!   descent (three implicit steps at rtol 1e-8, fewer evaluations).
+//!   descent: three implicit steps at rtol 1e-8 (841 evaluations against adaptive's 920)
+//!   and two at 1e-10 (1737 against 1736: the switch is a threshold on an estimate that
+//!   moves with rounding; tests/integrators.rs `auto_is_the_default`).
 //! * Back to explicit (as LSODA compares the two methods' steps): with the implicit
 //!   method's Jacobian, the spectral radius ρ by power iteration; when the implicit step h
 //!   is within the explicit method's stability limit (h·ρ ≤ 3, so Dormand–Prince could
