@@ -58,6 +58,9 @@ pub struct AirState {
     pub density: f64,
     /// Speed of sound, m/s.
     pub speed_of_sound: f64,
+    /// The layer's g0/R + L, K/m', for [`density_gradient`]: read here, not searched for
+    /// again from a second geopotential altitude (a division and the layer search).
+    hydrostatic: f64,
 }
 
 impl AirState {
@@ -153,12 +156,14 @@ pub fn us1962(geometric_altitude_m: f64) -> Option<AirState> {
         return None;
     }
     let h = geopotential_altitude(geometric_altitude_m);
-    let (temperature, pressure) = layer_t_p(layer_at(h), h);
+    let layer = layer_at(h);
+    let (temperature, pressure) = layer_t_p(layer, h);
     Some(AirState {
         temperature,
         pressure,
         density: pressure / (R_AIR * temperature),
         speed_of_sound: (GAMMA_AIR * R_AIR * temperature).sqrt(),
+        hydrostatic: layer.hydrostatic,
     })
 }
 
@@ -174,12 +179,12 @@ fn layer_at(h: f64) -> &'static Layer {
 }
 
 /// dρ/dZ, kg/m⁴, at a geometric altitude inside the model's range, from the hydrostatic
-/// equation of the layer: dρ/dH = −ρ (g0/R + L)/T, and dH/dZ = (r0/(r0 + Z))².
+/// equation of the layer: dρ/dH = −ρ (g0/R + L)/T, and dH/dZ = (r0/(r0 + Z))². `air` is
+/// [`us1962`] at that altitude (it carries its layer's g0/R + L).
 #[inline]
 pub fn density_gradient(geometric_altitude_m: f64, air: &AirState) -> f64 {
-    let layer = layer_at(geopotential_altitude(geometric_altitude_m));
     let k = R0_EARTH_STD / (R0_EARTH_STD + geometric_altitude_m);
-    -air.density * (layer.hydrostatic / air.temperature) * (k * k)
+    -air.density * (air.hydrostatic / air.temperature) * (k * k)
 }
 
 /// Gravity at a geometric altitude, m/s²: g0·(Re/(Re + h))² with the report's Earth

@@ -209,6 +209,7 @@ fn evaluate_with(
 ) -> Result<ForebodyEval, RunError> {
     let fore = Body::read(y, state::FOREBODY);
     let cg = disc.forebody.cg_offset;
+    let fore_air = us1962(model.air_altitude(fore.position.z));
     // Contact forces only in a cluster (no array to clear otherwise).
     let contact = (model.clusters > 0).then(|| {
         let mut c = [Vec3::zeros(); MAX_DECELERATORS];
@@ -230,7 +231,7 @@ fn evaluate_with(
         tether_moment_cg += (d.attach - cg).cross(&(fore.attitude * f));
         each(k, &e);
     }
-    forebody_eval(model, &disc.forebody, t, &fore, tether_force, tether_moment_cg, full)
+    forebody_eval(model, &disc.forebody, t, &fore, fore_air, tether_force, tether_moment_cg, full)
 }
 
 /// Evaluate one state completely (for outputs).
@@ -338,6 +339,7 @@ fn forebody_eval(
     mp: &MassProperties,
     t: f64,
     fore: &Body,
+    air: Option<AirState>,
     tether_force: Vec3,
     tether_moment_cg: Vec3,
     full: bool,
@@ -345,7 +347,7 @@ fn forebody_eval(
     let fb = &model.forebody;
     let c = &fore.attitude;
     let z = fore.position.z;
-    let air = air_at(model, z, t, "forebody")?;
+    let air = air.ok_or_else(|| outside_atmosphere(z, t, "forebody"))?;
     let (wind, _) = model.wind_at(z);
     let v_air = c * (fore.velocity - wind);
     let loads = forebody_loads_with(

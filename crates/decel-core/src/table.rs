@@ -133,9 +133,13 @@ pub struct Grid {
     /// the interval (the binary search's answer, bit for bit, at a fraction of its cost).
     start: Vec<u32>,
     inv_width: f64,
-    /// 1/(p[i+1] − p[i]) per interval: [`Grid::locate`]'s fraction is a product, not a
-    /// division (model.md 10, "Table reads").
-    inv_step: Vec<f64>,
+    /// (p[i], 1/(p[i+1] − p[i])) per point (the last's reciprocal 0): [`Grid::locate`]'s
+    /// fraction is a product, not a division (model.md 6), and the scan, the lower node
+    /// and its reciprocal read one array (one bounds check, not two).
+    nodes: Vec<[f64; 2]>,
+    /// The first and last points, for the clamps' tests (no array read).
+    first: f64,
+    last: f64,
 }
 
 /// At most this many buckets per grid (a few kB); a grid with a finer interval scans on.
@@ -156,8 +160,10 @@ impl Grid {
             }
         }
         let (start, inv_width) = Grid::buckets(&points);
-        let inv_step = points.windows(2).map(|w| 1.0 / (w[1] - w[0])).collect();
-        Ok(Grid { points, start, inv_width, inv_step })
+        let inv_step = |i: usize| points.get(i + 1).map_or(0.0, |&q| 1.0 / (q - points[i]));
+        let nodes = (0..points.len()).map(|i| [points[i], inv_step(i)]).collect();
+        let (first, last) = (points[0], points[points.len() - 1]);
+        Ok(Grid { points, start, inv_width, nodes, first, last })
     }
 
     /// The search's starting intervals: for each bucket the interval holding a point a
@@ -200,18 +206,18 @@ impl Grid {
     }
 
     /// Interval and fraction of `x`, clamped to the grid (binary search, no allocation).
-    #[inline]
+    #[inline(always)]
     pub fn locate(&self, x: f64) -> Loc {
-        let p = &self.points;
+        let p = &self.nodes;
         let n = p.len();
         if n == 1 {
             return Loc { i: 0, frac: 0.0, clamped: false };
         }
-        if x <= p[0] {
-            return Loc { i: 0, frac: 0.0, clamped: x < p[0] };
+        if x <= self.first {
+            return Loc { i: 0, frac: 0.0, clamped: x < self.first };
         }
-        if x >= p[n - 1] {
-            return Loc { i: n - 2, frac: 1.0, clamped: x > p[n - 1] };
+        if x >= self.last {
+            return Loc { i: n - 2, frac: 1.0, clamped: x > self.last };
         }
         // p[0] < x < p[n-1]: the interval is the last i with p[i] ≤ x, at or after the
         // bucket's start, and before n − 1 (p[n-1] > x ends the scan).
@@ -219,12 +225,13 @@ impl Grid {
         // A NaN x passed both tests above and lands here without a test of its own: it
         // converts to bucket 0, whose start is interval 0, the scan stops at once
         // (p[1] ≤ NaN is false) and the fraction is NaN: Loc { i: 0, frac: NaN }.
-        let b = ((x - p[0]) * self.inv_width) as u32 as usize;
-        let mut i = self.start[b.min(self.start.len() - 1)] as usize;
-        while p[i + 1] <= x {
+        let b = ((x - self.first) * self.inv_width) as u32 as usize;
+        let mut i = *self.start.get(b).or(self.start.last()).expect("a grid has a bucket") as usize;
+        while p[i + 1][0] <= x {
             i += 1;
         }
-        Loc { i, frac: (x - p[i]) * self.inv_step[i], clamped: false }
+        let [lower, inv_step] = p[i];
+        Loc { i, frac: (x - lower) * inv_step, clamped: false }
     }
 }
 
