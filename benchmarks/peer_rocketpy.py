@@ -33,7 +33,9 @@ kept, its history read as a pandas frame, and summary-only as a study runs it), 
 of decel's is the core's run and how much the Python call path around it, the speed-up
 and the two times to the floor. Every call, decel's and RocketPy's, runs with stdout
 redirected to a buffer: RocketPy prints a line per flight, and what printing costs on a
-terminal is not its integration's."""
+terminal is not its integration's. For the same reason RocketPy's warnings are silenced
+(each flight here logs one: its parachute's phase starts together with the one before it,
+as a parachute deployed at the first instant does)."""
 
 from __future__ import annotations
 
@@ -41,6 +43,7 @@ import argparse
 import contextlib
 import io
 import json
+import logging
 import statistics
 import time
 from pathlib import Path
@@ -128,6 +131,7 @@ def main() -> None:
     parser.add_argument("--block", type=int, default=6, help="calls of each in a round (the first one warms up)")
     parser.add_argument("--rtol", type=float, default=1e-6)
     args = parser.parse_args()
+    logging.getLogger("rocketpy").setLevel(logging.ERROR)
 
     modes = decel.stability(case("auto", args.rtol), altitude=START / 2)
     modes = modes[~modes.neutral]

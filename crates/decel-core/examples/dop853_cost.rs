@@ -27,21 +27,6 @@ fn with(model: &Model, kind: IntegratorKind, rtol: f64) -> RunResult {
     r
 }
 
-/// Largest difference of the states at the output rows, per component relative to the
-/// component's largest magnitude over the run (at least 1): tests/integrators.rs's measure.
-fn difference(r: &RunResult, reference: &RunResult) -> f64 {
-    assert_eq!(r.history.states.len(), reference.history.states.len());
-    let n = reference.history.states[0].len();
-    let scale: Vec<f64> =
-        (0..n).map(|i| reference.history.states.iter().map(|y| y[i].abs()).fold(1.0, f64::max)).collect();
-    r.history
-        .states
-        .iter()
-        .zip(&reference.history.states)
-        .flat_map(|(a, b)| a.iter().zip(b).zip(&scale).map(|((x, y), s)| (x - y).abs() / s))
-        .fold(0.0, f64::max)
-}
-
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let sweep = args.get(1).map(String::as_str) == Some("sweep");
@@ -85,10 +70,10 @@ fn main() {
             let a8 = with(&model, IntegratorKind::Adaptive, 1e-8);
             line += &format!(
                 " error at 1e-10 {:.2e} (adaptive {:.2e}), at 1e-8 {:.2e} ({:.2e}); evaluations at 1e-8 {} ({})",
-                difference(&d, &truth),
-                difference(&a, &truth),
-                difference(&d8, &truth),
-                difference(&a8, &truth),
+                common::difference(&d, &truth),
+                common::difference(&a, &truth),
+                common::difference(&d8, &truth),
+                common::difference(&a8, &truth),
                 d8.summary.rhs_evaluations,
                 a8.summary.rhs_evaluations
             );

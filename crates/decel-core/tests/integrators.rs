@@ -25,21 +25,6 @@ fn cases() -> Vec<(&'static str, Model)> {
     verification_cases()
 }
 
-/// Largest difference of the states at the output rows, per component relative to the
-/// component's largest magnitude over the run (at least 1).
-fn difference(r: &RunResult, reference: &RunResult) -> f64 {
-    assert_eq!(r.history.states.len(), reference.history.states.len());
-    let n = reference.history.states[0].len();
-    let scale: Vec<f64> =
-        (0..n).map(|i| reference.history.states.iter().map(|y| y[i].abs()).fold(1.0, f64::max)).collect();
-    r.history
-        .states
-        .iter()
-        .zip(&reference.history.states)
-        .flat_map(|(a, b)| a.iter().zip(b).zip(&scale).map(|((x, y), s)| (x - y).abs() / s))
-        .fold(0.0, f64::max)
-}
-
 /// Measured errors against Dormand–Prince at rtol 1e-13, largest state difference at the
 /// output rows relative to each component's range (rtol 1e-8 / 1e-10):
 ///

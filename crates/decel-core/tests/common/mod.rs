@@ -258,3 +258,19 @@ pub fn smooth(integrator: &str, dt: f64, rtol: f64) -> RunResult {
     assert!(!r.events.iter().any(|e| e.kind == "slack"), "the tether must stay taut for a smooth solution");
     r
 }
+
+/// Largest difference of the states at the output rows, per component relative to the
+/// component's largest magnitude over the run (at least 1): how integrators are compared
+/// (tests/integrators.rs, examples/dop853_cost.rs).
+pub fn difference(r: &RunResult, reference: &RunResult) -> f64 {
+    assert_eq!(r.history.states.len(), reference.history.states.len());
+    let n = reference.history.states[0].len();
+    let scale: Vec<f64> =
+        (0..n).map(|i| reference.history.states.iter().map(|y| y[i].abs()).fold(1.0, f64::max)).collect();
+    r.history
+        .states
+        .iter()
+        .zip(&reference.history.states)
+        .flat_map(|(a, b)| a.iter().zip(b).zip(&scale).map(|((x, y), s)| (x - y).abs() / s))
+        .fold(0.0, f64::max)
+}
