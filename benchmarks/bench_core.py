@@ -91,7 +91,9 @@ def main() -> None:
             variants[f"{integrator}, rtol {rtol:.0e}"] = sample.with_values({"run.integrator": integrator, "run.rtol": rtol, "run.atol": rtol})
     per_derivative = seconds / n
     print(f"\nsample problem wall time (median of {args.repeat}); 'x rhs' is the core's wall time over")
-    print("(derivative evaluations x the cost of one derivative): what the run costs beyond its derivatives")
+    print("(derivative evaluations x one derivative at the initial state), an upper bound of what the run")
+    print("costs beyond its derivatives: along the run's path a derivative costs more (2,600 instructions")
+    print("against 2,190; examples/run_cost.rs measures the run against the path's)")
     runs = [(name, case, True) for name, case in variants.items()]
     runs.insert(1, ("adaptive, rtol 1e-8, summary only", sample, False))
     for name, case, history in runs:
