@@ -219,6 +219,10 @@ impl Tracker {
 
     fn note_clamps(&mut self, flags: u32, t: f64) {
         let new = flags & !self.clamped;
+        if new == 0 {
+            // Nearly every step: no flag newly raised, no scan of the flags' times.
+            return;
+        }
         for (bit, first) in self.clamp_first.iter_mut().enumerate() {
             if new & (1 << bit) != 0 {
                 *first = t;
