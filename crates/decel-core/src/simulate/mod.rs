@@ -279,8 +279,6 @@ struct Run<'a> {
     agenda: Vec<(f64, Action)>,
     /// Event function values at the current time: elongation of each tether, then altitude margin.
     g: Vec<f64>,
-    /// Scratch of the event functions' size, for the root search.
-    g_scratch: Vec<f64>,
     conservative: bool,
     /// The modes are those of the last row recorded: set by a row, cleared after whatever
     /// may switch a mode (an event, the agenda's actions), so the output rows between
@@ -357,7 +355,6 @@ impl<'a> Run<'a> {
             end_reason: EndReason::Error,
             agenda,
             g: vec![0.0; n_g],
-            g_scratch: vec![0.0; n_g],
             conservative: conserves_energy(model),
             modes_recorded: false,
             progress: None,
@@ -440,36 +437,80 @@ impl<'a> Run<'a> {
     ) {
         let n = model.decelerators.len();
         for (k, gk) in g[..n].iter_mut().enumerate() {
-            let mode = &disc.decelerators[k];
-            *gk = match mode.lifecycle {
-                Lifecycle::Attached => {
-                    // The probe's evaluation read in place; without one, evaluated here.
-                    let fresh;
-                    let e = match probe {
-                        Some(p) => &p.tethers[k],
-                        None => {
-                            fresh = dynamics::tether_only(model, disc, t, y, k);
-                            &fresh
-                        }
-                    };
-                    tether_guard(mode.tether, e, &model.decelerators[k].spring)
-                }
-                Lifecycle::Deploying => -dynamics::tether_only(model, disc, t, y, k).elongation,
-                Lifecycle::Stowed | Lifecycle::Released | Lifecycle::Free => 1.0,
-            };
+            *gk = Self::guard(model, disc, probe, t, y, k);
         }
-        g[n] = y[state::FOREBODY + state::POSITION + 2] - model.run.min_altitude;
-        let watch = slots.watch.iter().zip(&slots.armed);
-        for (gw, ((_, c), armed)) in g[n + 1..].iter_mut().zip(watch) {
-            *gw = if *armed { triggers::margin(model, c, y).unwrap_or(1.0) } else { 1.0 };
+        g[n] = Self::altitude_margin(model, y);
+        for (w, gw) in g[n + 1..n + 1 + slots.watch.len()].iter_mut().enumerate() {
+            *gw = Self::watch_margin(model, slots, y, w);
         }
         let first_pair = n + 1 + slots.watch.len();
-        for (gp, &(a, b)) in g[first_pair..].iter_mut().zip(&slots.pairs) {
-            *gp = if disc.is_body(a) && disc.is_body(b) {
-                dynamics::canopy_overlap(model, disc, t, y, a, b).0
-            } else {
-                -1.0
-            };
+        for (p, gp) in g[first_pair..].iter_mut().enumerate() {
+            *gp = Self::pair_overlap(model, disc, slots, t, y, p);
+        }
+    }
+
+    /// Event function `i` of [`Run::event_functions`] alone, for the root search: it reads
+    /// only the one that changed sign (the others cost a tether evaluation or an altitude
+    /// each time the search reads the dense output).
+    fn event_function(model: &Model, disc: &Discrete, slots: &Slots, t: f64, y: &[f64], i: usize) -> f64 {
+        let n = model.decelerators.len();
+        let first_pair = n + 1 + slots.watch.len();
+        if i < n {
+            Self::guard(model, disc, None, t, y, i)
+        } else if i == n {
+            Self::altitude_margin(model, y)
+        } else if i < first_pair {
+            Self::watch_margin(model, slots, y, i - n - 1)
+        } else {
+            Self::pair_overlap(model, disc, slots, t, y, i - first_pair)
+        }
+    }
+
+    /// Decelerator `k`'s guard; its tether's evaluation from the `probe` when there is one.
+    #[inline(always)]
+    fn guard(model: &Model, disc: &Discrete, probe: Option<&Probe>, t: f64, y: &[f64], k: usize) -> f64 {
+        let mode = &disc.decelerators[k];
+        match mode.lifecycle {
+            Lifecycle::Attached => {
+                // The probe's evaluation read in place; without one, evaluated here.
+                let fresh;
+                let e = match probe {
+                    Some(p) => &p.tethers[k],
+                    None => {
+                        fresh = dynamics::tether_only(model, disc, t, y, k);
+                        &fresh
+                    }
+                };
+                tether_guard(mode.tether, e, &model.decelerators[k].spring)
+            }
+            Lifecycle::Deploying => -dynamics::tether_only(model, disc, t, y, k).elongation,
+            Lifecycle::Stowed | Lifecycle::Released | Lifecycle::Free => 1.0,
+        }
+    }
+
+    #[inline(always)]
+    fn altitude_margin(model: &Model, y: &[f64]) -> f64 {
+        y[state::FOREBODY + state::POSITION + 2] - model.run.min_altitude
+    }
+
+    /// Waiting state trigger `w`'s margin (1 while it is not armed).
+    #[inline(always)]
+    fn watch_margin(model: &Model, slots: &Slots, y: &[f64], w: usize) -> f64 {
+        if slots.armed[w] {
+            triggers::margin(model, &slots.watch[w].1, y).unwrap_or(1.0)
+        } else {
+            1.0
+        }
+    }
+
+    /// Contact pair `p`'s overlap (−1 unless both are bodies).
+    #[inline(always)]
+    fn pair_overlap(model: &Model, disc: &Discrete, slots: &Slots, t: f64, y: &[f64], p: usize) -> f64 {
+        let (a, b) = slots.pairs[p];
+        if disc.is_body(a) && disc.is_body(b) {
+            dynamics::canopy_overlap(model, disc, t, y, a, b).0
+        } else {
+            -1.0
         }
     }
 
@@ -756,40 +797,36 @@ impl<'a> Run<'a> {
     /// The earliest sign change among the event functions over the last step (a state
     /// trigger's only when falling through zero).
     fn earliest_crossing(&mut self, ta: f64, tb: f64, g_new: &[f64]) -> Result<Option<(usize, f64)>, RunError> {
-        let model = self.model;
-        let n = model.decelerators.len();
+        let n = self.model.decelerators.len();
         let watches = n + 1..n + 1 + self.slots.watch.len();
         let mut best: Option<(usize, f64)> = None;
-        let tol = 4.0 * f64::EPSILON * tb.abs().max(1.0);
         for i in 0..self.g.len() {
             let (g0, g1) = (self.g[i], g_new[i]);
             if g0 == 0.0 || g1.signum() == g0.signum() && g1 != 0.0 || watches.contains(&i) && g0 < 0.0 {
                 continue;
             }
-            self.integ.prepare_dense(&self.sys).map_err(Self::integrate_error)?;
-            let integ = &self.integ;
-            let disc = &self.sys.disc;
-            let slots = &self.slots;
-            let scratch = &mut self.scratch;
-            let mut g = std::mem::take(&mut self.g_scratch);
-            let te = locate_root(
-                |t| {
-                    integ.dense(t, scratch);
-                    Self::event_functions(model, disc, slots, None, t, scratch, &mut g);
-                    g[i]
-                },
-                ta,
-                g0,
-                tb,
-                g1,
-                tol,
-            );
-            self.g_scratch = g;
+            let te = self.locate_crossing(i, (ta, g0), (tb, g1))?;
             if best.is_none_or(|(_, tb)| te < tb) {
                 best = Some((i, te));
             }
         }
         Ok(best)
+    }
+
+    /// Where event function `i` crosses zero between (ta, g0) and (tb, g1), on the dense
+    /// output. Out of line: a step holds a crossing rarely (the sample 15 of 1,605), and
+    /// inlined into the run's loop the search cost every step some of the registers.
+    #[inline(never)]
+    fn locate_crossing(&mut self, i: usize, (ta, g0): (f64, f64), (tb, g1): (f64, f64)) -> Result<f64, RunError> {
+        self.integ.prepare_dense(&self.sys).map_err(Self::integrate_error)?;
+        let (model, integ, disc, slots, scratch) =
+            (self.model, &self.integ, &self.sys.disc, &self.slots, &mut self.scratch);
+        let tol = 4.0 * f64::EPSILON * tb.abs().max(1.0);
+        let g = |t| {
+            integ.dense(t, scratch);
+            Self::event_function(model, disc, slots, t, scratch, i)
+        };
+        Ok(locate_root(g, ta, g0, tb, g1, tol))
     }
 
     /// Record an event row; true when the event ends the run.
