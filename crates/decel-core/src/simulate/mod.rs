@@ -633,27 +633,9 @@ impl<'a> Run<'a> {
                     );
                     return Err(RunError::OutOfDomain { t: te, what, values: Vec::new() });
                 }
-                self.track_peak_tension(ta, te, None)?;
-                self.integ.dense(te, &mut self.scratch);
-                let mut y_e = self.scratch.clone();
-                self.outputs_until(te)?;
-                let disc_before = self.sys.disc;
-                let ended = self.handle_event(i, te, &mut y_e)?;
-                if ended {
+                if self.step_to_event(i, ta, te, &g_new)? {
                     return Ok(());
                 }
-                self.drain_due(te, &mut y_e)?;
-                self.restart(te, &y_e, self.sys.disc != disc_before)?;
-                self.refresh_event_functions(te, &y_e);
-                // A contact pair's overlap takes its new sign (the root lies within
-                // tolerance); a guard's new mode holds from the event.
-                if i >= self.g.len() - self.slots.pairs.len()
-                    && self.sys.disc == disc_before
-                    && (self.g[i] == 0.0 || self.g[i].signum() != g_new[i].signum())
-                {
-                    self.g[i] = g_new[i].signum() * f64::MIN_POSITIVE;
-                }
-                self.modes_recorded = false;
                 continue;
             }
             let ends = self.end_edges()?;
@@ -664,24 +646,63 @@ impl<'a> Run<'a> {
             self.tracker.observe_step(tb, self.integ.y(), alpha, clamped);
             self.track_energy();
             self.renormalise()?;
-            if tb >= t_limit {
-                let mut y = self.integ.y().to_vec();
-                if self.agenda.first().is_some_and(|(t, a)| *t <= tb && *a == Action::End) {
-                    self.end_reason = EndReason::Time;
-                    self.event(tb, "time", "run.t_end reached".into());
-                    return Ok(());
-                }
-                let disc_before = self.sys.disc;
-                self.modes_recorded = false;
-                let changed = self.drain_due(tb, &mut y)?;
-                if changed {
-                    self.restart(tb, &y, self.sys.disc != disc_before)?;
-                }
-                if self.sys.disc != disc_before {
-                    self.refresh_event_functions(tb, &y);
-                }
+            if tb >= t_limit && self.at_limit(tb)? {
+                return Ok(());
             }
         }
+    }
+
+    /// The part of the step before event function `i`'s crossing at `te`: its peak
+    /// tension and rows, then the event, the actions due and the restart. True when the
+    /// event ends the run. Out of line, as the agenda's [`Run::at_limit`]: a step rarely
+    /// ends either way (the sample 15 and 29 of 1,605 steps), and inlined into the run's
+    /// loop they cost every step some of its registers.
+    #[inline(never)]
+    fn step_to_event(&mut self, i: usize, ta: f64, te: f64, g_new: &[f64]) -> Result<bool, RunError> {
+        self.track_peak_tension(ta, te, None)?;
+        self.integ.dense(te, &mut self.scratch);
+        let mut y_e = self.scratch.clone();
+        self.outputs_until(te)?;
+        let disc_before = self.sys.disc;
+        let ended = self.handle_event(i, te, &mut y_e)?;
+        if ended {
+            return Ok(true);
+        }
+        self.drain_due(te, &mut y_e)?;
+        self.restart(te, &y_e, self.sys.disc != disc_before)?;
+        self.refresh_event_functions(te, &y_e);
+        // A contact pair's overlap takes its new sign (the root lies within
+        // tolerance); a guard's new mode holds from the event.
+        if i >= self.g.len() - self.slots.pairs.len()
+            && self.sys.disc == disc_before
+            && (self.g[i] == 0.0 || self.g[i].signum() != g_new[i].signum())
+        {
+            self.g[i] = g_new[i].signum() * f64::MIN_POSITIVE;
+        }
+        self.modes_recorded = false;
+        Ok(false)
+    }
+
+    /// A step that reached the agenda's next time `tb`: the end, or the actions due there
+    /// (and a restart when they changed the state or a mode). True at the end.
+    #[inline(never)]
+    fn at_limit(&mut self, tb: f64) -> Result<bool, RunError> {
+        let mut y = self.integ.y().to_vec();
+        if self.agenda.first().is_some_and(|(t, a)| *t <= tb && *a == Action::End) {
+            self.end_reason = EndReason::Time;
+            self.event(tb, "time", "run.t_end reached".into());
+            return Ok(true);
+        }
+        let disc_before = self.sys.disc;
+        self.modes_recorded = false;
+        let changed = self.drain_due(tb, &mut y)?;
+        if changed {
+            self.restart(tb, &y, self.sys.disc != disc_before)?;
+        }
+        if self.sys.disc != disc_before {
+            self.refresh_event_functions(tb, &y);
+        }
+        Ok(false)
     }
 
     /// Restart the integrator at (t, y) and take the tension edges there; `new_law` when a
