@@ -273,6 +273,9 @@ struct Run<'a> {
     row_state: Vec<f64>,
     /// Each tether's tension and its rate at the current step's start, N and N/s.
     edges: [(f64, f64); state::MAX_DECELERATORS],
+    /// The same at the step's end ([`Run::end_edges`]), in place: returned, the array was
+    /// zeroed, moved out of a `Result` and passed on every step (~45 instructions).
+    ends: [(f64, f64); state::MAX_DECELERATORS],
     next_output: u64,
     end_reason: EndReason,
     /// Timed actions, sorted by time: the integrator lands on each.
@@ -351,6 +354,7 @@ impl<'a> Run<'a> {
             dy: vec![0.0; n],
             row_state: vec![0.0; n],
             edges: [(0.0, 0.0); state::MAX_DECELERATORS],
+            ends: [(0.0, 0.0); state::MAX_DECELERATORS],
             next_output: 0,
             end_reason: EndReason::Error,
             agenda,
@@ -638,9 +642,9 @@ impl<'a> Run<'a> {
                 }
                 continue;
             }
-            let ends = self.end_edges()?;
-            self.track_peak_tension(ta, tb, Some(&ends))?;
-            self.edges = ends;
+            self.end_edges()?;
+            self.track_peak_tension(ta, tb, true)?;
+            self.edges = self.ends;
             self.g.copy_from_slice(&g_new);
             self.outputs_until(tb)?;
             self.tracker.observe_step(tb, self.integ.y(), alpha, clamped);
@@ -659,7 +663,7 @@ impl<'a> Run<'a> {
     /// loop they cost every step some of its registers.
     #[inline(never)]
     fn step_to_event(&mut self, i: usize, ta: f64, te: f64, g_new: &[f64]) -> Result<bool, RunError> {
-        self.track_peak_tension(ta, te, None)?;
+        self.track_peak_tension(ta, te, false)?;
         self.integ.dense(te, &mut self.scratch);
         let mut y_e = self.scratch.clone();
         self.outputs_until(te)?;
@@ -940,23 +944,24 @@ impl<'a> Run<'a> {
         dynamics::derivative_probed(self.model, &self.sys.disc, t, y, &mut self.dy, &mut self.sys.probe.borrow_mut())
     }
 
-    /// Each tether's tension and its rate at the current point, from its probe.
-    fn end_edges(&mut self) -> Result<[(f64, f64); state::MAX_DECELERATORS], RunError> {
+    /// Each tether's tension and its rate at the current point, from its probe, into
+    /// [`Run::ends`].
+    fn end_edges(&mut self) -> Result<(), RunError> {
         self.settle_probe()?;
         let probe = self.sys.probe.borrow();
-        let mut out = [(0.0, 0.0); state::MAX_DECELERATORS];
         let (t, y) = (self.integ.t(), self.integ.y());
-        for (k, o) in out.iter_mut().enumerate().take(self.model.decelerators.len()) {
+        for (k, o) in self.ends.iter_mut().enumerate().take(self.model.decelerators.len()) {
             let e = &probe.tethers[k];
             let rate = dynamics::tension_rate(self.model, &self.sys.disc, k, t, y, self.integ.dydt(), e);
             *o = (e.tension, rate);
         }
-        Ok(out)
+        Ok(())
     }
 
     /// After an init or restart: the tension edges at the new point.
     fn refresh_edges(&mut self) -> Result<(), RunError> {
-        self.edges = self.end_edges()?;
+        self.end_edges()?;
+        self.edges = self.ends;
         Ok(())
     }
 
@@ -965,13 +970,9 @@ impl<'a> Run<'a> {
     /// ta and falling at tb (or, before an event, rising at ta and not still rising into
     /// the event: [`rises_into`]), is refined by golden section on the dense output, unless
     /// the Hermite cubic through the two ends says it cannot beat nine tenths of the peak
-    /// so far. No part of a step past an event is read.
-    fn track_peak_tension(
-        &mut self,
-        ta: f64,
-        tb: f64,
-        ends: Option<&[(f64, f64); state::MAX_DECELERATORS]>,
-    ) -> Result<(), RunError> {
+    /// so far. No part of a step past an event is read. `at_end`: tb is the step's end,
+    /// with its edges in [`Run::ends`].
+    fn track_peak_tension(&mut self, ta: f64, tb: f64, at_end: bool) -> Result<(), RunError> {
         let model = self.model;
         let h = tb - ta;
         for k in 0..model.decelerators.len() {
@@ -984,7 +985,8 @@ impl<'a> Run<'a> {
             let (fa, da) = self.edges[k];
             let peak = self.tracker.decelerators[k].peak_tension;
             // The search below reads the dense output (before an event it is there already).
-            if let Some(&(fb, db)) = ends.map(|e| &e[k]) {
+            if at_end {
+                let (fb, db) = self.ends[k];
                 if da > 0.0 && db < 0.0 && hermite_max(fa, h * da, fb, h * db).1 > 0.9 * peak {
                     self.integ.prepare_dense(&self.sys).map_err(Self::integrate_error)?;
                 }
@@ -996,15 +998,14 @@ impl<'a> Run<'a> {
                 integ.dense(t, scratch);
                 dynamics::tether_only(model, disc, t, scratch, k).tension
             };
-            let (fb, db) = match ends {
-                Some(e) => e[k],
+            let (fb, db) = if at_end {
+                self.ends[k]
+            } else {
                 // Before an event: the old mode's tension there, its rate unknown (NaN)
                 // unless the tension still rises into the event (any positive rate).
-                None => {
-                    let fb = tension(tb);
-                    let rising = da > 0.0 && rises_into(&mut tension, ta, tb, fb, 1e-7 * h);
-                    (fb, if rising { f64::INFINITY } else { f64::NAN })
-                }
+                let fb = tension(tb);
+                let rising = da > 0.0 && rises_into(&mut tension, ta, tb, fb, 1e-7 * h);
+                (fb, if rising { f64::INFINITY } else { f64::NAN })
             };
             let mut best = if fb > fa { (tb, fb) } else { (ta, fa) };
             if da > 0.0 && (db < 0.0 || db.is_nan()) {
