@@ -273,14 +273,15 @@ struct Run<'a> {
     row_state: Vec<f64>,
     /// Each tether's tension and its rate at the current step's start, N and N/s.
     edges: [(f64, f64); state::MAX_DECELERATORS],
+    /// The same at the step's end ([`Run::end_edges`]), in place: returned, the array was
+    /// zeroed, moved out of a `Result` and passed on every step (~45 instructions).
+    ends: [(f64, f64); state::MAX_DECELERATORS],
     next_output: u64,
     end_reason: EndReason,
     /// Timed actions, sorted by time: the integrator lands on each.
     agenda: Vec<(f64, Action)>,
     /// Event function values at the current time: elongation of each tether, then altitude margin.
     g: Vec<f64>,
-    /// Scratch of the event functions' size, for the root search.
-    g_scratch: Vec<f64>,
     conservative: bool,
     /// The modes are those of the last row recorded: set by a row, cleared after whatever
     /// may switch a mode (an event, the agenda's actions), so the output rows between
@@ -353,11 +354,11 @@ impl<'a> Run<'a> {
             dy: vec![0.0; n],
             row_state: vec![0.0; n],
             edges: [(0.0, 0.0); state::MAX_DECELERATORS],
+            ends: [(0.0, 0.0); state::MAX_DECELERATORS],
             next_output: 0,
             end_reason: EndReason::Error,
             agenda,
             g: vec![0.0; n_g],
-            g_scratch: vec![0.0; n_g],
             conservative: conserves_energy(model),
             modes_recorded: false,
             progress: None,
@@ -440,36 +441,80 @@ impl<'a> Run<'a> {
     ) {
         let n = model.decelerators.len();
         for (k, gk) in g[..n].iter_mut().enumerate() {
-            let mode = &disc.decelerators[k];
-            *gk = match mode.lifecycle {
-                Lifecycle::Attached => {
-                    // The probe's evaluation read in place; without one, evaluated here.
-                    let fresh;
-                    let e = match probe {
-                        Some(p) => &p.tethers[k],
-                        None => {
-                            fresh = dynamics::tether_only(model, disc, t, y, k);
-                            &fresh
-                        }
-                    };
-                    tether_guard(mode.tether, e, &model.decelerators[k].spring)
-                }
-                Lifecycle::Deploying => -dynamics::tether_only(model, disc, t, y, k).elongation,
-                Lifecycle::Stowed | Lifecycle::Released | Lifecycle::Free => 1.0,
-            };
+            *gk = Self::guard(model, disc, probe, t, y, k);
         }
-        g[n] = y[state::FOREBODY + state::POSITION + 2] - model.run.min_altitude;
-        let watch = slots.watch.iter().zip(&slots.armed);
-        for (gw, ((_, c), armed)) in g[n + 1..].iter_mut().zip(watch) {
-            *gw = if *armed { triggers::margin(model, c, y).unwrap_or(1.0) } else { 1.0 };
+        g[n] = Self::altitude_margin(model, y);
+        for (w, gw) in g[n + 1..n + 1 + slots.watch.len()].iter_mut().enumerate() {
+            *gw = Self::watch_margin(model, slots, y, w);
         }
         let first_pair = n + 1 + slots.watch.len();
-        for (gp, &(a, b)) in g[first_pair..].iter_mut().zip(&slots.pairs) {
-            *gp = if disc.is_body(a) && disc.is_body(b) {
-                dynamics::canopy_overlap(model, disc, t, y, a, b).0
-            } else {
-                -1.0
-            };
+        for (p, gp) in g[first_pair..].iter_mut().enumerate() {
+            *gp = Self::pair_overlap(model, disc, slots, t, y, p);
+        }
+    }
+
+    /// Event function `i` of [`Run::event_functions`] alone, for the root search: it reads
+    /// only the one that changed sign (the others cost a tether evaluation or an altitude
+    /// each time the search reads the dense output).
+    fn event_function(model: &Model, disc: &Discrete, slots: &Slots, t: f64, y: &[f64], i: usize) -> f64 {
+        let n = model.decelerators.len();
+        let first_pair = n + 1 + slots.watch.len();
+        if i < n {
+            Self::guard(model, disc, None, t, y, i)
+        } else if i == n {
+            Self::altitude_margin(model, y)
+        } else if i < first_pair {
+            Self::watch_margin(model, slots, y, i - n - 1)
+        } else {
+            Self::pair_overlap(model, disc, slots, t, y, i - first_pair)
+        }
+    }
+
+    /// Decelerator `k`'s guard; its tether's evaluation from the `probe` when there is one.
+    #[inline(always)]
+    fn guard(model: &Model, disc: &Discrete, probe: Option<&Probe>, t: f64, y: &[f64], k: usize) -> f64 {
+        let mode = &disc.decelerators[k];
+        match mode.lifecycle {
+            Lifecycle::Attached => {
+                // The probe's evaluation read in place; without one, evaluated here.
+                let fresh;
+                let e = match probe {
+                    Some(p) => &p.tethers[k],
+                    None => {
+                        fresh = dynamics::tether_only(model, disc, t, y, k);
+                        &fresh
+                    }
+                };
+                tether_guard(mode.tether, e, &model.decelerators[k].spring)
+            }
+            Lifecycle::Deploying => -dynamics::tether_only(model, disc, t, y, k).elongation,
+            Lifecycle::Stowed | Lifecycle::Released | Lifecycle::Free => 1.0,
+        }
+    }
+
+    #[inline(always)]
+    fn altitude_margin(model: &Model, y: &[f64]) -> f64 {
+        y[state::FOREBODY + state::POSITION + 2] - model.run.min_altitude
+    }
+
+    /// Waiting state trigger `w`'s margin (1 while it is not armed).
+    #[inline(always)]
+    fn watch_margin(model: &Model, slots: &Slots, y: &[f64], w: usize) -> f64 {
+        if slots.armed[w] {
+            triggers::margin(model, &slots.watch[w].1, y).unwrap_or(1.0)
+        } else {
+            1.0
+        }
+    }
+
+    /// Contact pair `p`'s overlap (−1 unless both are bodies).
+    #[inline(always)]
+    fn pair_overlap(model: &Model, disc: &Discrete, slots: &Slots, t: f64, y: &[f64], p: usize) -> f64 {
+        let (a, b) = slots.pairs[p];
+        if disc.is_body(a) && disc.is_body(b) {
+            dynamics::canopy_overlap(model, disc, t, y, a, b).0
+        } else {
+            -1.0
         }
     }
 
@@ -592,55 +637,76 @@ impl<'a> Run<'a> {
                     );
                     return Err(RunError::OutOfDomain { t: te, what, values: Vec::new() });
                 }
-                self.track_peak_tension(ta, te, None)?;
-                self.integ.dense(te, &mut self.scratch);
-                let mut y_e = self.scratch.clone();
-                self.outputs_until(te)?;
-                let disc_before = self.sys.disc;
-                let ended = self.handle_event(i, te, &mut y_e)?;
-                if ended {
+                if self.step_to_event(i, ta, te, &g_new)? {
                     return Ok(());
                 }
-                self.drain_due(te, &mut y_e)?;
-                self.restart(te, &y_e, self.sys.disc != disc_before)?;
-                self.refresh_event_functions(te, &y_e);
-                // A contact pair's overlap takes its new sign (the root lies within
-                // tolerance); a guard's new mode holds from the event.
-                if i >= self.g.len() - self.slots.pairs.len()
-                    && self.sys.disc == disc_before
-                    && (self.g[i] == 0.0 || self.g[i].signum() != g_new[i].signum())
-                {
-                    self.g[i] = g_new[i].signum() * f64::MIN_POSITIVE;
-                }
-                self.modes_recorded = false;
                 continue;
             }
-            let ends = self.end_edges()?;
-            self.track_peak_tension(ta, tb, Some(&ends))?;
-            self.edges = ends;
+            self.end_edges()?;
+            self.track_peak_tension(ta, tb, true)?;
+            self.edges = self.ends;
             self.g.copy_from_slice(&g_new);
             self.outputs_until(tb)?;
             self.tracker.observe_step(tb, self.integ.y(), alpha, clamped);
             self.track_energy();
             self.renormalise()?;
-            if tb >= t_limit {
-                let mut y = self.integ.y().to_vec();
-                if self.agenda.first().is_some_and(|(t, a)| *t <= tb && *a == Action::End) {
-                    self.end_reason = EndReason::Time;
-                    self.event(tb, "time", "run.t_end reached".into());
-                    return Ok(());
-                }
-                let disc_before = self.sys.disc;
-                self.modes_recorded = false;
-                let changed = self.drain_due(tb, &mut y)?;
-                if changed {
-                    self.restart(tb, &y, self.sys.disc != disc_before)?;
-                }
-                if self.sys.disc != disc_before {
-                    self.refresh_event_functions(tb, &y);
-                }
+            if tb >= t_limit && self.at_limit(tb)? {
+                return Ok(());
             }
         }
+    }
+
+    /// The part of the step before event function `i`'s crossing at `te`: its peak
+    /// tension and rows, then the event, the actions due and the restart. True when the
+    /// event ends the run. Out of line, as the agenda's [`Run::at_limit`]: a step rarely
+    /// ends either way (the sample 15 and 29 of 1,605 steps), and inlined into the run's
+    /// loop they cost every step some of its registers.
+    #[inline(never)]
+    fn step_to_event(&mut self, i: usize, ta: f64, te: f64, g_new: &[f64]) -> Result<bool, RunError> {
+        self.track_peak_tension(ta, te, false)?;
+        self.integ.dense(te, &mut self.scratch);
+        let mut y_e = self.scratch.clone();
+        self.outputs_until(te)?;
+        let disc_before = self.sys.disc;
+        let ended = self.handle_event(i, te, &mut y_e)?;
+        if ended {
+            return Ok(true);
+        }
+        self.drain_due(te, &mut y_e)?;
+        self.restart(te, &y_e, self.sys.disc != disc_before)?;
+        self.refresh_event_functions(te, &y_e);
+        // A contact pair's overlap takes its new sign (the root lies within
+        // tolerance); a guard's new mode holds from the event.
+        if i >= self.g.len() - self.slots.pairs.len()
+            && self.sys.disc == disc_before
+            && (self.g[i] == 0.0 || self.g[i].signum() != g_new[i].signum())
+        {
+            self.g[i] = g_new[i].signum() * f64::MIN_POSITIVE;
+        }
+        self.modes_recorded = false;
+        Ok(false)
+    }
+
+    /// A step that reached the agenda's next time `tb`: the end, or the actions due there
+    /// (and a restart when they changed the state or a mode). True at the end.
+    #[inline(never)]
+    fn at_limit(&mut self, tb: f64) -> Result<bool, RunError> {
+        let mut y = self.integ.y().to_vec();
+        if self.agenda.first().is_some_and(|(t, a)| *t <= tb && *a == Action::End) {
+            self.end_reason = EndReason::Time;
+            self.event(tb, "time", "run.t_end reached".into());
+            return Ok(true);
+        }
+        let disc_before = self.sys.disc;
+        self.modes_recorded = false;
+        let changed = self.drain_due(tb, &mut y)?;
+        if changed {
+            self.restart(tb, &y, self.sys.disc != disc_before)?;
+        }
+        if self.sys.disc != disc_before {
+            self.refresh_event_functions(tb, &y);
+        }
+        Ok(false)
     }
 
     /// Restart the integrator at (t, y) and take the tension edges there; `new_law` when a
@@ -756,40 +822,36 @@ impl<'a> Run<'a> {
     /// The earliest sign change among the event functions over the last step (a state
     /// trigger's only when falling through zero).
     fn earliest_crossing(&mut self, ta: f64, tb: f64, g_new: &[f64]) -> Result<Option<(usize, f64)>, RunError> {
-        let model = self.model;
-        let n = model.decelerators.len();
+        let n = self.model.decelerators.len();
         let watches = n + 1..n + 1 + self.slots.watch.len();
         let mut best: Option<(usize, f64)> = None;
-        let tol = 4.0 * f64::EPSILON * tb.abs().max(1.0);
         for i in 0..self.g.len() {
             let (g0, g1) = (self.g[i], g_new[i]);
             if g0 == 0.0 || g1.signum() == g0.signum() && g1 != 0.0 || watches.contains(&i) && g0 < 0.0 {
                 continue;
             }
-            self.integ.prepare_dense(&self.sys).map_err(Self::integrate_error)?;
-            let integ = &self.integ;
-            let disc = &self.sys.disc;
-            let slots = &self.slots;
-            let scratch = &mut self.scratch;
-            let mut g = std::mem::take(&mut self.g_scratch);
-            let te = locate_root(
-                |t| {
-                    integ.dense(t, scratch);
-                    Self::event_functions(model, disc, slots, None, t, scratch, &mut g);
-                    g[i]
-                },
-                ta,
-                g0,
-                tb,
-                g1,
-                tol,
-            );
-            self.g_scratch = g;
+            let te = self.locate_crossing(i, (ta, g0), (tb, g1))?;
             if best.is_none_or(|(_, tb)| te < tb) {
                 best = Some((i, te));
             }
         }
         Ok(best)
+    }
+
+    /// Where event function `i` crosses zero between (ta, g0) and (tb, g1), on the dense
+    /// output. Out of line: a step holds a crossing rarely (the sample 15 of 1,605), and
+    /// inlined into the run's loop the search cost every step some of the registers.
+    #[inline(never)]
+    fn locate_crossing(&mut self, i: usize, (ta, g0): (f64, f64), (tb, g1): (f64, f64)) -> Result<f64, RunError> {
+        self.integ.prepare_dense(&self.sys).map_err(Self::integrate_error)?;
+        let (model, integ, disc, slots, scratch) =
+            (self.model, &self.integ, &self.sys.disc, &self.slots, &mut self.scratch);
+        let tol = 4.0 * f64::EPSILON * tb.abs().max(1.0);
+        let g = |t| {
+            integ.dense(t, scratch);
+            Self::event_function(model, disc, slots, t, scratch, i)
+        };
+        Ok(locate_root(g, ta, g0, tb, g1, tol))
     }
 
     /// Record an event row; true when the event ends the run.
@@ -882,23 +944,24 @@ impl<'a> Run<'a> {
         dynamics::derivative_probed(self.model, &self.sys.disc, t, y, &mut self.dy, &mut self.sys.probe.borrow_mut())
     }
 
-    /// Each tether's tension and its rate at the current point, from its probe.
-    fn end_edges(&mut self) -> Result<[(f64, f64); state::MAX_DECELERATORS], RunError> {
+    /// Each tether's tension and its rate at the current point, from its probe, into
+    /// [`Run::ends`].
+    fn end_edges(&mut self) -> Result<(), RunError> {
         self.settle_probe()?;
         let probe = self.sys.probe.borrow();
-        let mut out = [(0.0, 0.0); state::MAX_DECELERATORS];
         let (t, y) = (self.integ.t(), self.integ.y());
-        for (k, o) in out.iter_mut().enumerate().take(self.model.decelerators.len()) {
+        for (k, o) in self.ends.iter_mut().enumerate().take(self.model.decelerators.len()) {
             let e = &probe.tethers[k];
             let rate = dynamics::tension_rate(self.model, &self.sys.disc, k, t, y, self.integ.dydt(), e);
             *o = (e.tension, rate);
         }
-        Ok(out)
+        Ok(())
     }
 
     /// After an init or restart: the tension edges at the new point.
     fn refresh_edges(&mut self) -> Result<(), RunError> {
-        self.edges = self.end_edges()?;
+        self.end_edges()?;
+        self.edges = self.ends;
         Ok(())
     }
 
@@ -907,13 +970,9 @@ impl<'a> Run<'a> {
     /// ta and falling at tb (or, before an event, rising at ta and not still rising into
     /// the event: [`rises_into`]), is refined by golden section on the dense output, unless
     /// the Hermite cubic through the two ends says it cannot beat nine tenths of the peak
-    /// so far. No part of a step past an event is read.
-    fn track_peak_tension(
-        &mut self,
-        ta: f64,
-        tb: f64,
-        ends: Option<&[(f64, f64); state::MAX_DECELERATORS]>,
-    ) -> Result<(), RunError> {
+    /// so far. No part of a step past an event is read. `at_end`: tb is the step's end,
+    /// with its edges in [`Run::ends`].
+    fn track_peak_tension(&mut self, ta: f64, tb: f64, at_end: bool) -> Result<(), RunError> {
         let model = self.model;
         let h = tb - ta;
         for k in 0..model.decelerators.len() {
@@ -926,7 +985,8 @@ impl<'a> Run<'a> {
             let (fa, da) = self.edges[k];
             let peak = self.tracker.decelerators[k].peak_tension;
             // The search below reads the dense output (before an event it is there already).
-            if let Some(&(fb, db)) = ends.map(|e| &e[k]) {
+            if at_end {
+                let (fb, db) = self.ends[k];
                 if da > 0.0 && db < 0.0 && hermite_max(fa, h * da, fb, h * db).1 > 0.9 * peak {
                     self.integ.prepare_dense(&self.sys).map_err(Self::integrate_error)?;
                 }
@@ -938,15 +998,14 @@ impl<'a> Run<'a> {
                 integ.dense(t, scratch);
                 dynamics::tether_only(model, disc, t, scratch, k).tension
             };
-            let (fb, db) = match ends {
-                Some(e) => e[k],
+            let (fb, db) = if at_end {
+                self.ends[k]
+            } else {
                 // Before an event: the old mode's tension there, its rate unknown (NaN)
                 // unless the tension still rises into the event (any positive rate).
-                None => {
-                    let fb = tension(tb);
-                    let rising = da > 0.0 && rises_into(&mut tension, ta, tb, fb, 1e-7 * h);
-                    (fb, if rising { f64::INFINITY } else { f64::NAN })
-                }
+                let fb = tension(tb);
+                let rising = da > 0.0 && rises_into(&mut tension, ta, tb, fb, 1e-7 * h);
+                (fb, if rising { f64::INFINITY } else { f64::NAN })
             };
             let mut best = if fb > fa { (tb, fb) } else { (ta, fa) };
             if da > 0.0 && (db < 0.0 || db.is_nan()) {
