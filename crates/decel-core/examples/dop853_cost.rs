@@ -14,18 +14,6 @@
 mod common;
 
 use decel_core::case::IntegratorKind;
-use decel_core::model::Model;
-use decel_core::simulate::{simulate_with, Options, RunResult};
-
-fn with(model: &Model, kind: IntegratorKind, rtol: f64) -> RunResult {
-    let mut m = model.clone();
-    m.run.integrator = kind;
-    m.run.rtol = rtol;
-    m.run.atol = rtol;
-    let r = simulate_with(&m, &Options { record_states: true, ..Default::default() });
-    assert!(r.summary.error.is_none(), "{kind:?}: {:?}", r.summary.error);
-    r
-}
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
@@ -41,8 +29,8 @@ fn main() {
             let mut worst = f64::INFINITY;
             for i in 0..8 {
                 let rtol = 0.7e-10 * (2.0f64).powf(i as f64 / 7.0);
-                let ra = with(&model, IntegratorKind::Adaptive, rtol).summary.rhs_evaluations;
-                let rd = with(&model, IntegratorKind::Dop853, rtol).summary.rhs_evaluations;
+                let ra = common::with(&model, IntegratorKind::Adaptive, rtol).summary.rhs_evaluations;
+                let rd = common::with(&model, IntegratorKind::Dop853, rtol).summary.rhs_evaluations;
                 worst = worst.min(ra as f64 / rd as f64);
                 a += ra;
                 d += rd;
@@ -53,8 +41,8 @@ fn main() {
             );
             continue;
         }
-        let a = with(&model, IntegratorKind::Adaptive, 1e-10);
-        let d = with(&model, IntegratorKind::Dop853, 1e-10);
+        let a = common::with(&model, IntegratorKind::Adaptive, 1e-10);
+        let d = common::with(&model, IntegratorKind::Dop853, 1e-10);
         let s = &d.summary;
         let mut line = format!(
             "{name:28} adaptive {:5} dop853 {:5} steps {:4} rejected {:3} ratio {:.3}",
@@ -65,9 +53,9 @@ fn main() {
             a.summary.rhs_evaluations as f64 / s.rhs_evaluations as f64
         );
         if errors {
-            let truth = with(&model, IntegratorKind::Adaptive, 1e-13);
-            let d8 = with(&model, IntegratorKind::Dop853, 1e-8);
-            let a8 = with(&model, IntegratorKind::Adaptive, 1e-8);
+            let truth = common::with(&model, IntegratorKind::Adaptive, 1e-13);
+            let d8 = common::with(&model, IntegratorKind::Dop853, 1e-8);
+            let a8 = common::with(&model, IntegratorKind::Adaptive, 1e-8);
             line += &format!(
                 " error at 1e-10 {:.2e} (adaptive {:.2e}), at 1e-8 {:.2e} ({:.2e}); evaluations at 1e-8 {} ({})",
                 common::difference(&d, &truth),

@@ -8,18 +8,7 @@ use common::*;
 use decel_core::case::IntegratorKind;
 use decel_core::integrate::{Integrator, Method, OdeSystem};
 use decel_core::model::Model;
-use decel_core::simulate::{simulate_with, Options, RunResult};
 use serde_json::json;
-
-fn with(model: &Model, kind: IntegratorKind, rtol: f64) -> RunResult {
-    let mut m = model.clone();
-    m.run.integrator = kind;
-    m.run.rtol = rtol;
-    m.run.atol = rtol;
-    let r = simulate_with(&m, &Options { record_states: true, ..Default::default() });
-    assert!(r.summary.error.is_none(), "{kind:?}: {:?}", r.summary.error);
-    r
-}
 
 fn cases() -> Vec<(&'static str, Model)> {
     verification_cases()

@@ -3,7 +3,7 @@
 
 use decel_core::case::{Case, IntegratorKind};
 use decel_core::model::Model;
-use decel_core::simulate::{simulate, RunResult, Summary};
+use decel_core::simulate::{simulate, simulate_with, Options, RunResult, Summary};
 use serde_json::{json, Value};
 
 /// One `#[test]` per integrator kind listed, each named after its kind and calling
@@ -273,4 +273,15 @@ pub fn difference(r: &RunResult, reference: &RunResult) -> f64 {
         .zip(&reference.history.states)
         .flat_map(|(a, b)| a.iter().zip(b).zip(&scale).map(|((x, y), s)| (x - y).abs() / s))
         .fold(0.0, f64::max)
+}
+
+/// `model` run with `kind` at rtol = atol = `rtol`, its states kept; it must not fail.
+pub fn with(model: &Model, kind: IntegratorKind, rtol: f64) -> RunResult {
+    let mut m = model.clone();
+    m.run.integrator = kind;
+    m.run.rtol = rtol;
+    m.run.atol = rtol;
+    let r = simulate_with(&m, &Options { record_states: true, ..Default::default() });
+    assert!(r.summary.error.is_none(), "{kind:?}: {:?}", r.summary.error);
+    r
 }
