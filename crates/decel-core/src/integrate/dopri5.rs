@@ -463,7 +463,11 @@ mod tests {
             .map(|i| {
                 x = x.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
                 let u = (x >> 11) as f64 / (1u64 << 53) as f64;
-                if i % 7 == 3 { 0.0 } else { (2.0 * u - 1.0) * 10f64.powi((x % 7) as i32 - 3) }
+                if i % 7 == 3 {
+                    0.0
+                } else {
+                    (2.0 * u - 1.0) * 10f64.powi((x % 7) as i32 - 3)
+                }
             })
             .collect()
     }
@@ -516,9 +520,8 @@ mod tests {
             out.fill(f64::NAN);
             let norm = error_norm(&mut out, &atol, rtol, y, y1, h, k);
             let e = [E1, E3, E4, E5, E6, E7];
-            let want: Vec<f64> = (0..n)
-                .map(|i| h * plain_sum(&e, &k, i) / (atol[i] + rtol * y[i].abs().max(y1[i].abs())))
-                .collect();
+            let want: Vec<f64> =
+                (0..n).map(|i| h * plain_sum(&e, &k, i) / (atol[i] + rtol * y[i].abs().max(y1[i].abs()))).collect();
             assert_eq!(bits(&out), bits(&want), "error_norm's components, n = {n}");
             let sum = want.iter().fold(0.0, |s, q| s + q * q);
             assert_eq!(norm.to_bits(), (sum / n as f64).sqrt().to_bits(), "error_norm, n = {n}");
