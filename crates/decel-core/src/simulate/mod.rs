@@ -1108,12 +1108,8 @@ impl<'a> Run<'a> {
     }
 }
 
-/// Whether `tension` still rises into the end `tb` of [ta, tb], where it is `fb`: lower one
-/// search tolerance `tol` before it (an event's end, whose rate the step does not have).
-/// Rising there as at ta, the part of a step before an event is a step rising at both
-/// ends, which is not searched: the end is its peak (docs/model.md 10).
-/// A key of the laws in force (each decelerator's lifecycle, tether mode and inflation
-/// phase), for the integrator to recognise a law it has stepped on before.
+/// A key of the laws in force (each decelerator's lifecycle, tether mode, inflation phase
+/// and stage), for the integrator to recognise a law it has stepped on before.
 fn law_key(disc: &Discrete) -> u64 {
     let mut key = 0u64;
     for d in &disc.decelerators {
@@ -1136,6 +1132,10 @@ fn law_key(disc: &Discrete) -> u64 {
     key
 }
 
+/// Whether `tension` still rises into the end `tb` of [ta, tb], where it is `fb`: lower one
+/// search tolerance `tol` before it (an event's end, whose rate the step does not have).
+/// Rising there as at ta, the part of a step before an event is a step rising at both
+/// ends, which is not searched: the end is its peak (docs/model.md 10).
 fn rises_into(tension: &mut impl FnMut(f64) -> f64, ta: f64, tb: f64, fb: f64, tol: f64) -> bool {
     let before = tb - tol;
     before > ta && tension(before) < fb
